@@ -1,0 +1,40 @@
+# mcswarm: a deterministic simulator of Pi-Puck swarms on a mixed-criticality TDMA radio.
+#
+# The library is built module by module (core <- world <- robot <- radio <- app <- sim <- experiment,
+# see docs/architecture.md). Each module is an object library with its own test executable, so a
+# module and its tests build without the modules above it; libmcswarm.a bundles all of them for the
+# programs and benchmarks.
+cmake_minimum_required(VERSION 3.25)
+project(mcswarm VERSION 0.1.0 DESCRIPTION "Mixed-criticality swarm exploration simulator" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MCSWARM_WERROR "Treat compiler warnings as errors" OFF)
+option(MCSWARM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MCSWARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MCSWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+include(cmake/mcswarm_options.cmake)
+include(cmake/mcswarm_modules.cmake)
+
+add_subdirectory(apps/mcswarm)
+if(MCSWARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MCSWARM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+# The mcswarm command-line program: one file per subcommand (command_*.cpp), each registering itself
+# with CLI11 in main.cpp. No simulation logic lives here.
+file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(mcswarm_cli ${_sources})
+set_target_properties(mcswarm_cli PROPERTIES OUTPUT_NAME mcswarm)
+target_link_libraries(mcswarm_cli PRIVATE mcswarm CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(mcswarm_cli PRIVATE MCSWARM_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,42 @@
+# The library's modules, lowest first. Each module M is the object library mcswarm_M built from
+# src/mcswarm/M/*.cpp; it may use every module listed before it and none after it.
+set(MCSWARM_MODULES core world robot radio app sim experiment)
+
+set(_mcswarm_below "")
+foreach(module IN LISTS MCSWARM_MODULES)
+  file(GLOB _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mcswarm/${module}/*.cpp)
+  if(_sources)
+    add_library(mcswarm_${module} OBJECT ${_sources})
+    target_include_directories(mcswarm_${module} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(mcswarm_${module} PUBLIC mcswarm_options fmt::fmt ${_mcswarm_below})
+    list(APPEND MCSWARM_OBJECT_MODULES ${module})
+  else()  # a module that is (so far) headers only
+    add_library(mcswarm_${module} INTERFACE)
+    target_include_directories(mcswarm_${module} INTERFACE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(mcswarm_${module} INTERFACE mcswarm_options fmt::fmt ${_mcswarm_below})
+  endif()
+  # The objects of this module and of every module below it, for linking a module's tests alone.
+  set(MCSWARM_OBJECTS_${module} ${_mcswarm_below} mcswarm_${module})
+  list(APPEND _mcswarm_below mcswarm_${module})
+endforeach()
+get_target_property(_experiment_type mcswarm_experiment TYPE)
+if(_experiment_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(mcswarm_experiment INTERFACE tomlplusplus::tomlplusplus SQLite::SQLite3)
+else()
+  target_link_libraries(mcswarm_experiment PUBLIC tomlplusplus::tomlplusplus SQLite::SQLite3)
+endif()
+
+# libmcswarm: every module in one archive, for the programs and benchmarks.
+add_library(mcswarm STATIC)
+foreach(module IN LISTS MCSWARM_OBJECT_MODULES)
+  target_sources(mcswarm PRIVATE $<TARGET_OBJECTS:mcswarm_${module}>)
+endforeach()
+target_link_libraries(mcswarm PUBLIC mcswarm_experiment)
+add_library(mcswarm::mcswarm ALIAS mcswarm)
+
+# Linking a module's tests: the module's objects plus everything below it.
+function(mcswarm_link_module target module)
+  foreach(lib IN LISTS MCSWARM_OBJECTS_${module})
+    target_link_libraries(${target} PRIVATE ${lib})
+  endforeach()
+endfunction()

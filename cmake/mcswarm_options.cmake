@@ -1,0 +1,15 @@
+# Compiler settings shared by every mcswarm target, carried by the interface target mcswarm_options.
+add_library(mcswarm_options INTERFACE)
+target_compile_options(mcswarm_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual -Wcast-align
+  -Wimplicit-fallthrough -Wmissing-declarations
+  # Bit-identical results across builds: never fuse a*b+c into an FMA behind our back.
+  -ffp-contract=off)
+if(MCSWARM_WERROR)
+  target_compile_options(mcswarm_options INTERFACE -Werror)
+endif()
+if(MCSWARM_SANITIZE)
+  target_compile_options(mcswarm_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=all)
+  target_link_options(mcswarm_options INTERFACE -fsanitize=address,undefined)
+endif()

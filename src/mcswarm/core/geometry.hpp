@@ -1,0 +1,74 @@
+// Plane geometry for a flat arena: vectors, poses and angles.
+//
+// Everything is 2-D (the reference's z is always 0). Angles are radians, counter-clockwise from +x;
+// lengths are metres. These are plain value types with no invariants beyond finiteness.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace mcswarm {
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+
+  constexpr Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
+  constexpr Vec2& operator*=(double s) {
+    x *= s;
+    y *= s;
+    return *this;
+  }
+  friend constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+  friend constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+  friend constexpr Vec2 operator-(Vec2 a) { return {-a.x, -a.y}; }
+  friend constexpr Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
+  friend constexpr Vec2 operator*(double s, Vec2 a) { return {a.x * s, a.y * s}; }
+  friend constexpr bool operator==(Vec2, Vec2) = default;
+};
+
+constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+/// z component of the 3-D cross product: positive when b is counter-clockwise of a.
+constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+constexpr double squared_norm(Vec2 a) { return dot(a, a); }
+inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
+/// Angle of a vector, (-pi, pi].
+inline double angle_of(Vec2 a) { return std::atan2(a.y, a.x); }
+/// Unit vector at angle `radians`.
+inline Vec2 unit_vector(double radians) { return {std::cos(radians), std::sin(radians)}; }
+/// `a` turned counter-clockwise by `radians`.
+inline Vec2 rotated(Vec2 a, double radians) {
+  const double c = std::cos(radians);
+  const double s = std::sin(radians);
+  return {c * a.x - s * a.y, s * a.x + c * a.y};
+}
+/// `a` turned by the angle whose cosine and sine are given (avoids recomputing them in loops).
+constexpr Vec2 rotated(Vec2 a, double cos_angle, double sin_angle) {
+  return {cos_angle * a.x - sin_angle * a.y, sin_angle * a.x + cos_angle * a.y};
+}
+
+/// An angle brought into [-pi, pi].
+inline double wrap_angle(double radians) {
+  return std::remainder(radians, 2.0 * std::numbers::pi);
+}
+
+constexpr double degrees_to_radians(double degrees) { return degrees * (std::numbers::pi / 180.0); }
+constexpr double radians_to_degrees(double radians) { return radians * (180.0 / std::numbers::pi); }
+
+/// Position and heading (yaw) of a body in the arena frame.
+struct Pose {
+  Vec2 position;
+  double yaw = 0.0;  ///< radians, counter-clockwise from +x
+};
+
+}  // namespace mcswarm
