@@ -1,0 +1,180 @@
+#include "mcswarm/app/explorer_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <variant>
+
+#include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/error.hpp"
+
+namespace mcswarm {
+
+void OutgoingMessages::push(ExplorerBuffer buffer, const Payload& payload) {
+  MCSWARM_ASSERT(count_ < kCapacity, "more messages in one control step than the explorer can queue");
+  items_[count_++] = {buffer, payload};
+}
+
+ExplorerController::ExplorerController(NodeId self, Pose initial_pose, const ExplorerSettings& settings,
+                                       const CohesionPolicy& cohesion, const PiPuckSpec& spec)
+    : self_(self),
+      settings_(settings),
+      cohesion_(cohesion),
+      spec_(spec),
+      goal_(cell_of(initial_pose.position)),
+      prev_(goal_) {
+  validate(settings_);
+  if (!goal_.valid())
+    fail("explorer node{}: start position ({}, {}) m is outside the 61 x 61 map (+-3.05 m)", self.value(),
+         initial_pose.position.x, initial_pose.position.y);
+}
+
+ControlOutput ExplorerController::step(const Perception& in) {
+  ControlOutput out;
+  const Tick now = in.now;
+  const auto stuck_limit = static_cast<int>(settings_.stuck_after.count());
+  const auto very_stuck_limit = static_cast<int>(settings_.very_stuck_after.count());
+
+  // 1. The mixed-criticality policy looks back at the last tick the MAC was in HI.
+  if (in.criticality == Criticality::kHi) last_hi_ = now;
+
+  const CellIndex cur = cell_of(in.pose.position);
+  MCSWARM_ASSERT(cur.valid(), "a robot left the 61 x 61 map");
+
+  // 2. Obstacles seen by the rangefinders.
+  bool clear = true;
+  mark_occupied_from_ranges(in, cur, clear, out);
+
+  // 3. Very stuck: give the goal up for good. The re-plan is centred on the blacklisted goal (its
+  //    own score is now -DBL_MAX), so the new goal is one of its neighbours; it is not marked Occupied.
+  if (stuck_ == very_stuck_limit) {
+    ++counters_.very_stuck_events;
+    bad_cells_.set(goal_.linear());
+    choose_new_goal(in.pose, now);
+    queue_position(out, now, cur);
+    stuck_ = stuck_limit + 1;  // step 4 stays quiet; step 3 fires again after another wait
+  }
+
+  // 4. Stuck: the goal is taken to be an obstacle; go back where we came from.
+  if (stuck_ == stuck_limit) {
+    ++counters_.stuck_events;
+    if (map_.status(goal_) != CellStatus::kOccupied) {
+      map_.set(goal_, CellStatus::kOccupied);
+      queue_coverage(out, goal_, CellStatus::kOccupied);
+    }
+    if (goal_ != prev_ && !bad_cells_[prev_.linear()])
+      goal_ = prev_;
+    else
+      choose_new_goal(in.pose, now);
+    queue_position(out, now, cur);
+  }
+
+  // 5. Arrival. A dwelling robot (its new goal is its own cell) arrives again next tick, so it
+  //    re-plans and sends a Free message every tick, as the reference does.
+  if (euclidean_distance(cell_centre(goal_), in.pose.position) < settings_.arrival_radius) {
+    stuck_ = 0;
+    if (clear) {
+      map_.set(cur, CellStatus::kFree);
+      queue_coverage(out, cur, CellStatus::kFree);
+    }
+    choose_new_goal(in.pose, now);
+    prev_ = cur;
+    if (goal_ != cur) queue_position(out, now, cur);
+  } else {
+    ++stuck_;
+  }
+
+  // 6. What the others said.
+  if (in.received != nullptr) receive(*in.received, now);
+
+  // 7. Drive.
+  wheels_ = steer(in.pose);
+  out.wheels = wheels_;
+  return out;
+}
+
+void ExplorerController::mark_occupied_from_ranges(const Perception& in, CellIndex cur, bool& clear,
+                                                   ControlOutput& out) {
+  const auto stuck_limit = static_cast<int>(settings_.stuck_after.count());
+  std::optional<Vec2> cos_sin_yaw;  // worked out at the first hit: most steps see nothing
+  for (std::size_t i = 0; i < kRangefinderCount; ++i) {
+    const double range = in.ranges[i];
+    if (!(range < settings_.obstacle_range)) continue;
+    if (!cos_sin_yaw) cos_sin_yaw = Vec2{std::cos(in.pose.yaw), std::sin(in.pose.yaw)};
+    // The reference measures from the body centre along the (not quite unit) mount direction,
+    // leaving out the ~3.5 cm from the centre to the sensor, so the estimate falls short of the
+    // surface; copied as is.
+    const Vec2 hit = in.pose.position + range * rotated(spec_.rangefinders[i].direction, cos_sin_yaw->x, cos_sin_yaw->y);
+    const CellIndex hit_cell = cell_of(hit);
+    // Off the grid the reference would throw; with walls at +-3 m the estimate cannot get there
+    // (the grid reaches 3.05 m), so only an arena larger than the map could produce one.
+    if (!hit_cell.valid()) continue;
+    if (map_.status(hit_cell) != CellStatus::kOccupied) {
+      map_.set(hit_cell, CellStatus::kOccupied);
+      queue_coverage(out, hit_cell, CellStatus::kOccupied);
+    }
+    if (hit_cell == cur) clear = false;
+    if (hit_cell == goal_) stuck_ = std::max(stuck_, stuck_limit);
+  }
+}
+
+void ExplorerController::choose_new_goal(const Pose& pose, Tick now) {
+  const std::optional<double> cohesion = cohesion_weight(cohesion_, now, last_hi_);
+  const TargetChoice& choice = last_choice_.emplace(
+      choose_target({map_, goal_, prev_, bad_cells_, known_, pose, goal_stuck_, cohesion, settings_}));
+  ++counters_.decisions;
+  goal_stuck_ = choice.index == kGoalCandidate ? goal_stuck_ + 1 : 0;
+  // In the degenerate cases (target_selection.hpp) the winner can be off the grid, where the
+  // reference would throw; the robot keeps its goal instead, i.e. stays where it is.
+  if (choice.cell.valid()) goal_ = choice.cell;
+}
+
+void ExplorerController::receive(const Payload& payload, Tick now) {
+  const DecodedMessage message = decode(payload);
+  if (const auto* error = std::get_if<DecodeError>(&message))
+    fail("explorer node{}: received a payload it cannot decode at tick {}: {}", self_.value(), now.count(),
+         to_string(*error));
+  if (const auto* position = std::get_if<PositionMessage>(&message)) {
+    MCSWARM_ASSERT(position->sender != self_, "a robot received its own position message");
+    if (position->expiry >= now)
+      known_.update({position->sender, position->current, position->target});
+    else
+      ++counters_.late_messages;
+    return;
+  }
+  const auto& coverage = std::get<CoverageMessage>(message);
+  map_.merge(coverage.cell, coverage.status);
+}
+
+WheelCommand ExplorerController::steer(const Pose& pose) const {
+  const Vec2 to_goal = cell_centre(goal_) - pose.position;
+  double error = wrap_angle(pose.yaw - angle_of(to_goal));
+  if (std::isnan(error)) error = 0.0;
+  const double horizon = settings_.steering_horizon;
+  const double cap = spec_.max_wheel_speed;
+  // Forward request: what would close the distance in one horizon, scaled down with the heading
+  // error and zero when the goal is behind. It only ever limits the speed while dwelling.
+  const double forward = std::fabs(error) < std::numbers::pi / 2 ? std::cos(error) * euclidean_distance(cell_centre(goal_), pose.position) / horizon : 0.0;
+  // Turn term: the wheel speed difference that would remove the heading error in one horizon.
+  const double turn = error * 0.5 * spec_.wheel_base / horizon;
+  WheelCommand wheels;
+  if (std::fabs(turn) < cap) {
+    const double linear = std::min(forward, cap - std::fabs(turn));
+    wheels = {linear + turn, linear - turn};
+  } else {
+    wheels.left = turn > 0.0 ? cap : -cap;  // spin on the spot
+    wheels.right = -wheels.left;
+  }
+  MCSWARM_ASSERT(std::fabs(wheels.left) <= cap && std::fabs(wheels.right) <= cap, "wheel command over the cap or NaN");
+  return wheels;
+}
+
+void ExplorerController::queue_position(ControlOutput& out, Tick now, CellIndex cur) const {
+  out.messages.push(ExplorerBuffer::kPosition, encode(PositionMessage{self_, now + settings_.position_expiry, cur, goal_}));
+}
+
+void ExplorerController::queue_coverage(ControlOutput& out, CellIndex cell, CellStatus status) {
+  out.messages.push(ExplorerBuffer::kCoverage, encode(CoverageMessage{cell, status}));
+}
+
+}  // namespace mcswarm

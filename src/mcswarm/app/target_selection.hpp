@@ -1,0 +1,94 @@
+// Choosing the next target cell: the explorer's decision, as a pure function.
+//
+// The robot scores the nine cells of the 3 x 3 neighbourhood centred on its current *goal* cell
+// (not on the cell it stands in: after a stuck event the two differ) and picks the best (reference
+// behaviour, section 4.5). Candidate k = 0..8 is (goal.cx + k / 3 - 1, goal.cy + k % 3 - 1): the x
+// offset changes slowest, 4 is the goal itself, 0, 2, 6 and 8 are the diagonals (candidate_cell,
+// exploration_map.hpp).
+//
+// The score is maximised; each term, in the reference's order of summation (the order can decide
+// exact ties, so it is kept):
+//   1. -diagonal_penalty for a diagonal, 0 otherwise;
+//   2. -DBL_MAX and nothing else for a cell off the grid or blacklisted;
+//   3. the goal cell itself: -goal_stuck / dwell_divisor (goal_stuck before this decision);
+//   4. the previous cell: -previous_cell_penalty;
+//   5. Unknown or Frontier: +unexplored_bonus; Free: 0; Occupied: -occupied_penalty;
+//   6. separation: for each known robot, -separation[D] where D = Chebyshev distance from the
+//      candidate to that robot's target, if D <= 6; the penalties add up over robots;
+//   7. cohesion, when the policy is on: -coefficient * d^3, d = metres from the candidate's centre
+//      to the centroid of the known robots (their targets, or their current cells as an option);
+//   8. alignment: +dot(centre - position, heading unit vector), so cells ahead are preferred;
+//   9. frontier attraction: -(distance in cells to the nearest frontier), DBL_MAX without frontiers.
+// The first candidate with the largest score wins (ties to the lowest index), compared exactly like
+// std::max_element. Two degenerate cases of the reference fall out of that and are kept:
+//  * NaN centroid (cohesion on, nobody known yet): every valid score is NaN, no comparison succeeds,
+//    and candidate 0 wins even if it is Occupied, blacklisted or off the grid;
+//  * no frontier: every valid score is -DBL_MAX, all nine tie, and candidate 0 wins.
+// The caller decides what to do with an off-grid winner (the controller stays where it is).
+#pragma once
+
+#include <array>
+#include <bitset>
+#include <cstddef>
+#include <optional>
+#include <span>
+
+#include "mcswarm/app/exploration_map.hpp"
+#include "mcswarm/app/explorer_settings.hpp"
+#include "mcswarm/core/geometry.hpp"
+#include "mcswarm/core/ids.hpp"
+
+namespace mcswarm {
+
+/// Cells a robot has given up on, by linear index. Never shared, never cleared.
+using CellSet = std::bitset<kCellCount>;
+
+/// What a robot last heard from another robot's position message.
+struct KnownRobot {
+  NodeId id;
+  CellIndex current;
+  CellIndex target;
+  friend bool operator==(const KnownRobot&, const KnownRobot&) = default;
+};
+
+/// The other robots a robot has heard of, sorted by id, one entry each, never aged out (the
+/// reference's nodeData). Fixed capacity so that updates never allocate.
+class KnownRobots {
+ public:
+  static constexpr std::size_t kCapacity = 64;
+
+  /// Records (or overwrites) what `id` last said. Fails if more than kCapacity robots are heard of.
+  void update(const KnownRobot& robot);
+  [[nodiscard]] std::span<const KnownRobot> entries() const { return {entries_.data(), count_}; }
+  [[nodiscard]] std::size_t size() const { return count_; }
+  [[nodiscard]] bool empty() const { return count_ == 0; }
+  /// The entry for `id`, if any.
+  [[nodiscard]] const KnownRobot* find(NodeId id) const;
+
+ private:
+  std::array<KnownRobot, kCapacity> entries_{};
+  std::size_t count_ = 0;
+};
+
+/// Everything a decision depends on.
+struct TargetInputs {
+  const ExplorationMap& map;
+  CellIndex goal;            ///< centre of the neighbourhood (must be valid)
+  CellIndex prev;            ///< the previous cell
+  const CellSet& bad_cells;  ///< blacklisted cells
+  const KnownRobots& others;
+  Pose pose;                 ///< the robot's pose now
+  int goal_stuck = 0;        ///< consecutive decisions to stay, before this one
+  std::optional<double> cohesion;  ///< coefficient in points per m^3, or nothing when cohesion is off
+  const ExplorerSettings& settings;
+};
+
+struct TargetChoice {
+  std::size_t index = 0;  ///< the winning candidate, 0..8
+  CellIndex cell;         ///< candidate_cell(goal, index); may be off the grid in the degenerate cases
+  std::array<double, kCandidateCount> scores{};
+};
+
+TargetChoice choose_target(const TargetInputs& inputs);
+
+}  // namespace mcswarm

@@ -1,0 +1,366 @@
+// Tests of app/exploration_map: grid arithmetic, the Set/frontier rule, the running indexes (known
+// count, frontier masks, change log), and the two frontier distances, against brute force.
+#include "mcswarm/app/exploration_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cstdlib>
+#include <deque>
+#include <vector>
+
+#include "mcswarm/core/random.hpp"
+
+namespace mcswarm {
+namespace {
+
+using S = CellStatus;
+
+TEST(CellOf, RoundsTenTimesThePositionAndOffsetsBy30) {
+  EXPECT_EQ(cell_of({0.0, 0.0}), (CellIndex{30, 30}));
+  // Seed 1's node0 starts at (-1.0405..., 0.9978...): lround(-10.405) + 30 = 20, lround(9.978) + 30 = 40.
+  EXPECT_EQ(cell_of({-1.04050363318781, 0.997845388932005}), (CellIndex{20, 40}));
+  // lround rounds halves away from zero: 10 * 0.25 = 2.5 -> 3, -2.5 -> -3.
+  EXPECT_EQ(cell_of({0.25, -0.25}), (CellIndex{33, 27}));
+  EXPECT_EQ(cell_of({0.0449, 0.0551}), (CellIndex{30, 31}));
+  EXPECT_EQ(cell_of({2.96, -2.96}), (CellIndex{60, 0}));
+}
+
+TEST(CellOf, OffTheGridIsInvalid) {
+  EXPECT_FALSE(cell_of({3.1, 0.0}).valid());   // cx = 61
+  EXPECT_FALSE(cell_of({0.0, -3.1}).valid());  // cy = -1
+  EXPECT_FALSE(cell_of({1.0e9, 0.0}).valid());
+  EXPECT_FALSE((CellIndex{-1, 5}).valid());
+  EXPECT_TRUE((CellIndex{60, 0}).valid());
+}
+
+TEST(CellCentre, MultiplesOfATenthFromMinusThreeToThree) {
+  EXPECT_EQ(cell_centre({0, 0}), (Vec2{-3.0, -3.0}));
+  EXPECT_EQ(cell_centre({60, 60}), (Vec2{3.0, 3.0}));
+  EXPECT_EQ(cell_centre({31, 29}), (Vec2{0.1, -0.1}));
+  EXPECT_EQ((CellIndex{2, 5}).linear(), 2u * 61u + 5u);
+}
+
+TEST(ChebyshevDistance, LargerOfTheTwoOffsets) {
+  EXPECT_EQ(chebyshev_distance({30, 30}, {30, 30}), 0);
+  EXPECT_EQ(chebyshev_distance({30, 30}, {33, 29}), 3);
+  EXPECT_EQ(chebyshev_distance({30, 30}, {28, 35}), 5);
+}
+
+TEST(CandidateCell, XOffsetOuterYOffsetInner) {
+  EXPECT_EQ(candidate_cell({30, 30}, 0), (CellIndex{29, 29}));
+  EXPECT_EQ(candidate_cell({30, 30}, 1), (CellIndex{29, 30}));
+  EXPECT_EQ(candidate_cell({30, 30}, 3), (CellIndex{30, 29}));
+  EXPECT_EQ(candidate_cell({30, 30}, 4), (CellIndex{30, 30}));
+  EXPECT_EQ(candidate_cell({30, 30}, 8), (CellIndex{31, 31}));
+}
+
+TEST(ExplorationMap, StartsUnknownWithoutFrontiers) {
+  const ExplorationMap map;
+  EXPECT_EQ(map.status({0, 0}), S::kUnknown);
+  EXPECT_EQ(map.status({60, 60}), S::kUnknown);
+  EXPECT_EQ(map.known_count(), 0);
+  EXPECT_EQ(map.frontier_count(), 0);
+  EXPECT_EQ(map.frontier_distance({30, 30}), DBL_MAX);
+  EXPECT_EQ(map.frontier_path_distance({30, 30}), DBL_MAX);
+  for (double d : map.frontier_distances_around({30, 30})) EXPECT_EQ(d, DBL_MAX);
+  EXPECT_TRUE(map.changes().empty());
+}
+
+TEST(ExplorationMap, SetFreeTurnsUnknownNeighboursIntoFrontiers) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);
+  EXPECT_EQ(map.status({30, 30}), S::kFree);
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy) {
+      if (dx != 0 || dy != 0) {
+        EXPECT_EQ(map.status({30 + dx, 30 + dy}), S::kFrontier) << dx << "," << dy;
+      }
+    }
+  EXPECT_EQ(map.status({32, 30}), S::kUnknown);
+  EXPECT_EQ(map.frontier_count(), 8);
+  EXPECT_EQ(map.known_count(), 1);
+  // The log: the eight neighbours (x offset outer, y inner), then the cell itself.
+  ASSERT_EQ(map.changes().size(), 9u);
+  EXPECT_EQ(map.changes()[0], (CellChange{{29, 29}, S::kUnknown, S::kFrontier}));
+  EXPECT_EQ(map.changes()[7], (CellChange{{31, 31}, S::kUnknown, S::kFrontier}));
+  EXPECT_EQ(map.changes()[8], (CellChange{{30, 30}, S::kUnknown, S::kFree}));
+}
+
+TEST(ExplorationMap, SetFreeInACornerMakesOnlyTheThreeNeighboursOnTheGrid) {
+  ExplorationMap map;
+  map.set({0, 0}, S::kFree);
+  EXPECT_EQ(map.frontier_count(), 3);
+  EXPECT_EQ(map.status({1, 1}), S::kFrontier);
+}
+
+TEST(ExplorationMap, SetFreeLeavesKnownAndFrontierNeighboursAlone) {
+  ExplorationMap map;
+  map.set({31, 30}, S::kOccupied);
+  map.set({29, 30}, S::kFree);  // makes (30, 30)'s west side Frontier, e.g. (30, 31)
+  map.clear_changes();
+  map.set({30, 30}, S::kFree);
+  EXPECT_EQ(map.status({31, 30}), S::kOccupied);  // not turned into a frontier
+  EXPECT_EQ(map.status({29, 30}), S::kFree);
+  // (30, 30) itself was a Frontier and leaves the set; (31, 29), (31, 31) are new frontiers;
+  // (30, 29), (30, 31) were frontiers already and are not logged again.
+  std::vector<CellChange> expected{{{31, 29}, S::kUnknown, S::kFrontier},
+                                   {{31, 31}, S::kUnknown, S::kFrontier},
+                                   {{30, 30}, S::kFrontier, S::kFree}};
+  EXPECT_EQ(std::vector<CellChange>(map.changes().begin(), map.changes().end()), expected);
+}
+
+TEST(ExplorationMap, OccupiedCreatesNoFrontiersAndRemovesAFrontier) {
+  ExplorationMap map;
+  map.set({10, 10}, S::kOccupied);
+  EXPECT_EQ(map.frontier_count(), 0);
+  EXPECT_EQ(map.status({11, 10}), S::kUnknown);
+  map.set({20, 20}, S::kFree);
+  map.set({21, 20}, S::kOccupied);
+  EXPECT_EQ(map.status({21, 20}), S::kOccupied);
+  EXPECT_EQ(map.frontier_count(), 7);
+  EXPECT_EQ(map.known_count(), 3);
+}
+
+TEST(ExplorationMap, FrontiersAreNeverCleanedUp) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);
+  map.set({30, 30}, S::kOccupied);  // the Free cell that created them is gone
+  EXPECT_EQ(map.frontier_count(), 8);
+  EXPECT_EQ(map.status({29, 29}), S::kFrontier);
+}
+
+TEST(ExplorationMap, LocalObservationsOverwriteAnything) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);
+  map.set({30, 30}, S::kOccupied);
+  EXPECT_EQ(map.status({30, 30}), S::kOccupied);
+  map.set({30, 30}, S::kFree);
+  EXPECT_EQ(map.status({30, 30}), S::kFree);
+  EXPECT_EQ(map.known_count(), 1);
+}
+
+TEST(ExplorationMap, SettingTheSameValueAgainLogsNothing) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);
+  map.clear_changes();
+  map.set({30, 30}, S::kFree);
+  EXPECT_TRUE(map.changes().empty());
+}
+
+TEST(ExplorationMap, MergeOnlyFillsUnknownOrFrontierCells) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);
+  map.set({40, 40}, S::kOccupied);
+  EXPECT_FALSE(map.merge({30, 30}, S::kOccupied));  // local Free stays
+  EXPECT_FALSE(map.merge({40, 40}, S::kFree));      // local Occupied stays
+  EXPECT_EQ(map.status({30, 30}), S::kFree);
+  EXPECT_EQ(map.status({40, 40}), S::kOccupied);
+  EXPECT_TRUE(map.merge({31, 30}, S::kOccupied));  // a Frontier
+  EXPECT_EQ(map.status({31, 30}), S::kOccupied);
+  EXPECT_TRUE(map.merge({10, 10}, S::kFree));  // Unknown; a remote Free also creates frontiers
+  EXPECT_EQ(map.status({11, 11}), S::kFrontier);
+}
+
+TEST(ExplorationMap, ClearingTheChangeLogKeepsItsStorage) {
+  ExplorationMap map;
+  const auto* const storage = map.changes().data();
+  map.set({30, 30}, S::kFree);
+  map.clear_changes();
+  EXPECT_TRUE(map.changes().empty());
+  map.set({40, 40}, S::kFree);
+  EXPECT_EQ(map.changes().data(), storage);
+}
+
+TEST(FrontierDistance, ChebyshevToTheNearestFrontierIgnoringObstacles) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);  // frontiers: the ring 29..31 x 29..31
+  EXPECT_EQ(map.frontier_distance({30, 30}), 1.0);
+  EXPECT_EQ(map.frontier_distance({31, 31}), 0.0);
+  // From (35, 31): the ring's column 31 is 4 columns away and row 31 is on it: max(4, 0) = 4.
+  EXPECT_EQ(map.frontier_distance({35, 31}), 4.0);
+  // From (30, 50): row 31 is 19 rows away.
+  EXPECT_EQ(map.frontier_distance({30, 50}), 19.0);
+  // An Occupied wall in between changes nothing.
+  for (int cy = 20; cy <= 40; ++cy) map.set({33, cy}, S::kOccupied);
+  EXPECT_EQ(map.frontier_distance({35, 31}), 4.0);
+}
+
+TEST(FrontierDistancesAround, TheNineCandidatesInCandidateOrder) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);  // the ring 29..31 x 29..31
+  // Around (34, 31): candidates (33..35, 30..32); the ring's column 31 is 2..4 columns away.
+  const auto d = map.frontier_distances_around({34, 31});
+  const std::array<double, 9> expected{2, 2, 2, 3, 3, 3, 4, 4, 4};
+  EXPECT_EQ(d, expected);
+  // On the border the off-grid candidates get DBL_MAX.
+  const auto edge = map.frontier_distances_around({0, 30});
+  EXPECT_EQ(edge[0], DBL_MAX);
+  EXPECT_EQ(edge[2], DBL_MAX);
+  EXPECT_EQ(edge[4], 29.0);
+}
+
+TEST(FrontierPathDistance, GoesRoundOccupiedCells) {
+  ExplorationMap map;
+  map.set({40, 30}, S::kFree);  // frontiers: 39..41 x 29..31
+  EXPECT_EQ(map.frontier_path_distance({30, 30}), 9.0);  // to column 39, no obstacles: Chebyshev
+  for (int cy = 20; cy <= 40; ++cy) map.set({35, cy}, S::kOccupied);
+  // Crossing column 35 at row 19 (or 41): (30,30) -> (35,19) is max(5, 11) = 11 steps, then
+  // (35,19) -> (39,29) is max(4, 10) = 10 steps: 21 in all. The Chebyshev distance stays 9.
+  EXPECT_EQ(map.frontier_path_distance({30, 30}), 21.0);
+  EXPECT_EQ(map.frontier_distance({30, 30}), 9.0);
+}
+
+TEST(FrontierPathDistance, EnclosedStartReachesNothing) {
+  ExplorationMap map;
+  map.set({50, 50}, S::kFree);
+  for (int d = -2; d <= 2; ++d) {
+    map.set({10 + d, 8}, S::kOccupied);
+    map.set({10 + d, 12}, S::kOccupied);
+    map.set({8, 10 + d}, S::kOccupied);
+    map.set({12, 10 + d}, S::kOccupied);
+  }
+  EXPECT_EQ(map.frontier_path_distance({10, 10}), DBL_MAX);
+  EXPECT_EQ(map.frontier_distance({10, 10}), 39.0);
+}
+
+TEST(FrontierPathDistance, MayStartFromAnOccupiedCell) {
+  ExplorationMap map;
+  map.set({30, 30}, S::kFree);
+  map.set({33, 30}, S::kOccupied);
+  EXPECT_EQ(map.frontier_path_distance({33, 30}), 2.0);  // (32, 30), then the ring at (31, 30)
+}
+
+// --- laws, after random sequences of local and remote updates
+
+/// Brute force: the smallest Chebyshev distance to any Frontier cell.
+double brute_frontier_distance(const ExplorationMap& map, CellIndex from) {
+  double best = DBL_MAX;
+  for (int cx = 0; cx < kGridSize; ++cx)
+    for (int cy = 0; cy < kGridSize; ++cy)
+      if (map.status({cx, cy}) == S::kFrontier) best = std::min(best, static_cast<double>(chebyshev_distance(from, {cx, cy})));
+  return best;
+}
+
+/// Brute force: breadth-first search with a queue over cells that are not Occupied.
+double brute_path_distance(const ExplorationMap& map, CellIndex from) {
+  std::vector<int> dist(kCellCount, -1);
+  std::deque<CellIndex> queue{from};
+  dist[from.linear()] = 0;
+  while (!queue.empty()) {
+    const CellIndex c = queue.front();
+    queue.pop_front();
+    if (map.status(c) == S::kFrontier) return dist[c.linear()];
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        const CellIndex n{c.cx + dx, c.cy + dy};
+        if (!n.valid() || dist[n.linear()] >= 0 || map.status(n) == S::kOccupied) continue;
+        dist[n.linear()] = dist[c.linear()] + 1;
+        queue.push_back(n);
+      }
+    }
+  }
+  return DBL_MAX;
+}
+
+void expect_indexes_consistent(const ExplorationMap& map) {
+  int frontiers = 0;
+  int known = 0;
+  for (int cx = 0; cx < kGridSize; ++cx) {
+    for (int cy = 0; cy < kGridSize; ++cy) {
+      frontiers += map.is_frontier({cx, cy}) ? 1 : 0;
+      known += is_known(map.status({cx, cy})) ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(map.frontier_count(), frontiers);
+  EXPECT_EQ(map.known_count(), known);
+}
+
+CellIndex random_cell(RandomStream& rng) {
+  return {static_cast<int>(rng.below(kGridSize)), static_cast<int>(rng.below(kGridSize))};
+}
+
+TEST(ExplorationMapLaws, IndexesAndDistancesAgreeWithBruteForceAfterRandomUpdates) {
+  for (std::uint64_t trial = 0; trial < 6; ++trial) {
+    RandomStream rng(trial, StreamKind::kController, 99);
+    ExplorationMap map;
+    // Maps from sparse to dense, with a few obstacles (trial-dependent share of Occupied).
+    const double occupied_share = 0.1 + 0.1 * static_cast<double>(trial);
+    for (int op = 0; op < 1500; ++op) {
+      const CellIndex cell = random_cell(rng);
+      const S value = rng.bernoulli(occupied_share) ? S::kOccupied : S::kFree;
+      if (rng.bernoulli(0.5))
+        map.set(cell, value);
+      else
+        map.merge(cell, value);
+      if (op % 250 == 249) {
+        expect_indexes_consistent(map);
+        for (int q = 0; q < 40; ++q) {
+          const CellIndex from = random_cell(rng);
+          ASSERT_EQ(map.frontier_distance(from), brute_frontier_distance(map, from)) << from.cx << "," << from.cy;
+          ASSERT_EQ(map.frontier_path_distance(from), brute_path_distance(map, from)) << from.cx << "," << from.cy;
+          const auto around = map.frontier_distances_around(from);
+          for (std::size_t k = 0; k < kCandidateCount; ++k) {
+            const CellIndex candidate = candidate_cell(from, k);
+            ASSERT_EQ(around[k], candidate.valid() ? map.frontier_distance(candidate) : DBL_MAX) << k;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(ExplorationMapLaws, TheChangeLogReplaysTheMap) {
+  RandomStream rng(7, StreamKind::kController, 98);
+  ExplorationMap map;
+  std::vector<S> replay(kCellCount, S::kUnknown);
+  for (int op = 0; op < 3000; ++op) {
+    const CellIndex cell = random_cell(rng);
+    const S value = rng.bernoulli(0.3) ? S::kOccupied : S::kFree;
+    if (rng.bernoulli(0.5))
+      map.set(cell, value);
+    else
+      map.merge(cell, value);
+    for (const CellChange& change : map.changes()) {
+      ASSERT_NE(change.before, change.after);
+      ASSERT_EQ(replay[change.cell.linear()], change.before);
+      replay[change.cell.linear()] = change.after;
+    }
+    map.clear_changes();
+  }
+  for (int cx = 0; cx < kGridSize; ++cx)
+    for (int cy = 0; cy < kGridSize; ++cy) {
+      const CellIndex cell{cx, cy};
+      ASSERT_EQ(replay[cell.linear()], map.status(cell));
+    }
+}
+
+TEST(ExplorationMapLaws, RemoteUpdatesNeverOverwriteLocalKnowledge) {
+  RandomStream rng(3, StreamKind::kController, 97);
+  ExplorationMap map;
+  for (int op = 0; op < 3000; ++op) {
+    const CellIndex cell = random_cell(rng);
+    const S value = rng.bernoulli(0.5) ? S::kOccupied : S::kFree;
+    if (rng.bernoulli(0.3)) {
+      map.set(cell, value);
+    } else {
+      const S before = map.status(cell);
+      const bool applied = map.merge(cell, value);
+      ASSERT_EQ(applied, !is_known(before));
+      ASSERT_EQ(map.status(cell), is_known(before) ? before : value);
+    }
+  }
+}
+
+TEST(ExplorationMapLaws, WithoutObstaclesPathDistanceIsChebyshevDistance) {
+  RandomStream rng(5, StreamKind::kController, 96);
+  ExplorationMap map;
+  for (int op = 0; op < 40; ++op) map.set(random_cell(rng), S::kFree);
+  for (int q = 0; q < 200; ++q) {
+    const CellIndex from = random_cell(rng);
+    ASSERT_EQ(map.frontier_path_distance(from), map.frontier_distance(from));
+  }
+}
+
+}  // namespace
+}  // namespace mcswarm
