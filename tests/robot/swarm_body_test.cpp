@@ -1,0 +1,111 @@
+// Tests of robot/swarm_body.hpp: the tick as a whole. The motion law and contacts have their own
+// tests (motion_test.cpp, contacts_test.cpp); here: independence of robot order, the broadphase
+// never missing a contact, and the command cap.
+#include "mcswarm/robot/swarm_body.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numbers>
+#include <vector>
+
+#include "mcswarm/core/random.hpp"
+#include "test_arena.hpp"
+
+namespace mcswarm {
+namespace {
+
+using testing::at_rest;
+using testing::straight;
+using testing::walled_arena;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kRadius = 0.0362;
+
+TEST(AdvanceBodies, TwoRobotResultsDoNotDependOnTheirOrder) {
+  // A shove, off-centre so that normal and friction both act, with the robots in either order.
+  const StaticScene scene(walled_arena());
+  const PiPuckSpec spec;
+  std::vector<BodyState> forward{at_rest({0.0, 0.0}), at_rest({0.15, 0.02}, 1.0)};
+  std::vector<WheelCommand> forward_commands{straight(0.1), {0.03, -0.02}};
+  std::vector<BodyState> reverse{forward[1], forward[0]};
+  std::vector<WheelCommand> reverse_commands{forward_commands[1], forward_commands[0]};
+  for (int t = 0; t < 400; ++t) {
+    advance_bodies(spec, scene, forward, forward_commands);
+    advance_bodies(spec, scene, reverse, reverse_commands);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const BodyState& a = forward[i];
+      const BodyState& b = reverse[1 - i];
+      ASSERT_EQ(a.pose.position, b.pose.position) << "tick " << t;
+      ASSERT_EQ(a.pose.yaw, b.pose.yaw);
+      ASSERT_EQ(a.velocity, b.velocity);
+    }
+  }
+  EXPECT_LT(distance(forward[0].pose.position, forward[1].pose.position), 2 * kRadius + 1e-6);  // they met
+}
+
+TEST(AdvanceBodies, CrowdResultsDoNotDependOnOrderBeyondRounding) {
+  // Several simultaneous contacts per body: the sums of pair corrections are added in a different
+  // order, so results agree to rounding, not bit for bit.
+  const StaticScene scene(walled_arena({Cylinder{"cyl", {0.0, -0.3}, 0.1}}));
+  const PiPuckSpec spec;
+  std::vector<BodyState> bodies;
+  std::vector<WheelCommand> commands;
+  RandomStream random(stream_key(3, StreamKind::kController, 1));
+  for (int i = 0; i < 8; ++i) {
+    bodies.push_back(at_rest({-0.15 + 0.075 * (i % 4), 0.075 * (i / 4)}, random.uniform(-kPi, kPi)));
+    commands.push_back({random.uniform(-0.1, 0.1), random.uniform(-0.1, 0.1)});
+  }
+  std::vector<std::size_t> order{5, 2, 7, 0, 3, 6, 1, 4};
+  std::vector<BodyState> permuted;
+  std::vector<WheelCommand> permuted_commands;
+  for (const std::size_t i : order) {
+    permuted.push_back(bodies[i]);
+    permuted_commands.push_back(commands[i]);
+  }
+  for (int t = 0; t < 300; ++t) {
+    advance_bodies(spec, scene, bodies, commands);
+    advance_bodies(spec, scene, permuted, permuted_commands);
+  }
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    EXPECT_NEAR(distance(permuted[k].pose.position, bodies[order[k]].pose.position), 0.0, 1e-12);
+    EXPECT_NEAR(norm(permuted[k].velocity - bodies[order[k]].velocity), 0.0, 1e-12);
+  }
+}
+
+TEST(AdvanceBodies, FastBodiesStillMeetTheWall) {
+  // The broadphase reach follows the fastest body: at 1 m/s (10x any command) a body 5 mm from the
+  // wall is still stopped by it within the tick.
+  const StaticScene scene(walled_arena());
+  const PiPuckSpec spec;
+  std::vector<BodyState> bodies{at_rest({2.995 - kRadius - 0.005, 0.0})};
+  bodies[0].velocity = {1.0, 0.0};
+  const std::vector<WheelCommand> commands{straight(0.1)};
+  advance_bodies(spec, scene, bodies, commands);
+  EXPECT_NEAR(bodies[0].pose.position.x, 2.995 - kRadius, 1e-12);
+  EXPECT_LE(bodies[0].velocity.x, 0.0);
+}
+
+TEST(AdvanceBodies, ManyTicksOfFreeMotionMatchTheClosedForm) {
+  // In open space after acceleration: 1 mm per tick exactly, for every robot.
+  const StaticScene scene(walled_arena());
+  const PiPuckSpec spec;
+  std::vector<BodyState> bodies;
+  for (int i = 0; i < 10; ++i) bodies.push_back(at_rest({-1.0 + 0.2 * i, 0.0}, 0.1 * i));
+  const std::vector<WheelCommand> commands(10, straight(0.1));
+  for (int t = 0; t < 103; ++t) advance_bodies(spec, scene, bodies, commands);
+  // 1.565 mm in the first three ticks, then 100 ticks of 1 mm.
+  for (int i = 0; i < 10; ++i)
+    EXPECT_NEAR(distance(bodies[i].pose.position, {-1.0 + 0.2 * i, 0.0}), 0.101565, 1e-12) << i;
+}
+
+TEST(AdvanceBodiesDeathTest, CommandBeyondTheCapIsABug) {
+  const StaticScene scene(walled_arena());
+  const PiPuckSpec spec;
+  std::vector<BodyState> bodies{at_rest({0, 0})};
+  const std::vector<WheelCommand> commands{{0.1000001, 0.0}};
+  EXPECT_DEATH(advance_bodies(spec, scene, bodies, commands), "max_wheel_speed");
+}
+
+}  // namespace
+}  // namespace mcswarm
