@@ -40,3 +40,10 @@ function(mcswarm_link_module target module)
     target_link_libraries(${target} PRIVATE ${lib})
   endforeach()
 endfunction()
+
+# The built-in config: configs/paper.toml compiled into the experiment module, so that the main job
+# needs no file. Re-configures when the file changes.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/paper.toml)
+file(READ ${PROJECT_SOURCE_DIR}/configs/paper.toml MCSWARM_BUILTIN_CONFIG)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/builtin_config.cpp.in ${PROJECT_BINARY_DIR}/generated/builtin_config.cpp @ONLY)
+target_sources(mcswarm_experiment PRIVATE ${PROJECT_BINARY_DIR}/generated/builtin_config.cpp)

@@ -15,7 +15,9 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "arena_json.hpp"
 #include "command.hpp"
+#include "mcswarm/app/exploration_map.hpp"
 #include "mcswarm/world/arena_generator.hpp"
 #include "mcswarm/world/arena_svg.hpp"
 
@@ -28,43 +30,10 @@ struct ArenaOptions {
   std::string svg_path;
 };
 
-nlohmann::ordered_json arena_to_json(const Arena& arena) {
-  nlohmann::ordered_json robots = nlohmann::ordered_json::array();
-  for (const auto& robot : arena.robots) {
-    robots.push_back({{"id", fmt::format("node{}", robot.id.value())},
-                      {"x", robot.position.x},
-                      {"y", robot.position.y},
-                      {"yaw_deg", robot.yaw_deg}});
-  }
-  nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
-  for (const auto& obstacle : arena.obstacles) {
-    if (const auto* box = std::get_if<Box>(&obstacle)) {
-      obstacles.push_back({{"id", box->id},
-                           {"shape", "box"},
-                           {"size_x", box->size.x},
-                           {"size_y", box->size.y},
-                           {"x", box->centre.x},
-                           {"y", box->centre.y},
-                           {"yaw_deg", box->yaw_deg}});
-    } else {
-      const auto& cylinder = std::get<Cylinder>(obstacle);
-      obstacles.push_back({{"id", cylinder.id},
-                           {"shape", "cylinder"},
-                           {"radius", cylinder.radius},
-                           {"x", cylinder.centre.x},
-                           {"y", cylinder.centre.y}});
-    }
-  }
-  return {{"seed", arena.seed}, {"robots", std::move(robots)}, {"obstacles", std::move(obstacles)}};
-}
-
-/// The explorer's map cell of a position (reference behaviour 4.2: 10 cells per metre, cell
-/// (30, 30) centred on the origin).
+/// The explorer's map cell of a start position, "(cx, cy)".
 std::string start_cell(Vec2 position) {
-  constexpr double kCellsPerMetre = 10.0;
-  constexpr long kCentreCell = 30;
-  return fmt::format("({}, {})", std::lround(kCellsPerMetre * position.x) + kCentreCell,
-                     std::lround(kCellsPerMetre * position.y) + kCentreCell);
+  const CellIndex cell = cell_of(position);
+  return fmt::format("({}, {})", cell.cx, cell.cy);
 }
 
 void print_text(const Arena& arena) {

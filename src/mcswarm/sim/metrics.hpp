@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -44,5 +45,15 @@ inline constexpr std::array<MetricColumn, 8> kMetricColumns{{
 inline double column_value(const SecondSample& sample, const MetricColumn& column) {
   return std::visit([&](auto member) { return static_cast<double>(sample.*member); }, column.member);
 }
+
+}  // namespace mcswarm
+
+namespace mcswarm {
+
+/// "time_s,coverage,..." : the names of kMetricColumns joined by commas.
+std::string metric_csv_header();
+/// One sample as CSV fields in kMetricColumns order; doubles in the shortest text that reads back
+/// to the same value, so CSV round-trips exactly.
+std::string metric_csv_fields(const SecondSample& sample);
 
 }  // namespace mcswarm

@@ -1,0 +1,110 @@
+// `mcswarm run`: one whole run of the exploration experiment, its per-second series as CSV, a
+// summary, and optionally a snapshot of one robot's map.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <memory>
+
+#include "command.hpp"
+#include "config_options.hpp"
+#include "mcswarm/core/error.hpp"
+#include "mcswarm/experiment/run.hpp"
+#include "mcswarm/sim/map_picture.hpp"
+#include "mcswarm/world/svg.hpp"
+
+namespace mcswarm::cli {
+namespace {
+
+struct RunOptions {
+  ConfigOptions config;
+  std::string out_csv;
+  std::optional<double> snapshot_s;
+  std::string snapshot_svg;
+  std::string snapshot_csv;
+  std::size_t robot = 0;
+  bool quiet = false;
+};
+
+void write_series_csv(const std::string& path, const std::vector<SecondSample>& series) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) fail("cannot write --out file '{}'", path);
+  out << metric_csv_header() << '\n';
+  for (const SecondSample& sample : series) out << metric_csv_fields(sample) << '\n';
+  if (!out) fail("error while writing --out file '{}'", path);
+}
+
+void take_snapshot(const RunOptions& options, const Simulation& simulation) {
+  const auto& state = simulation.state();
+  const auto& map = state.controllers[options.robot].map();
+  if (!options.snapshot_svg.empty()) {
+    const std::string title = fmt::format("seed {}  node{}  t = {} s  ({} cells known)", simulation.spec().settings.seed,
+                                          options.robot, simulation.now().seconds(), map.known_count());
+    write_svg_file(options.snapshot_svg, map_svg(simulation.spec().arena, map, state.bodies, options.robot, title));
+  }
+  if (!options.snapshot_csv.empty()) write_map_csv(options.snapshot_csv, map);
+}
+
+void print_summary(const ExperimentConfig& config, const Simulation& simulation) {
+  const RunSummary summary = summarise(simulation);
+  fmt::print("run: policy {}, k {}, seed {}, {} s simulated\n", policy_name(config.cohesion), link_k(config.link),
+             config.seed, simulation.now().seconds());
+  fmt::print("coverage:");
+  for (int second : {95, 300, 600, 1200}) {
+    if (const auto value = coverage_at(simulation.series(), second)) fmt::print("  {} s {:.4f}", second, *value);
+  }
+  fmt::print("\n");
+  if (!simulation.series().empty()) {
+    fmt::print("coverage (union of free cells) at the end: {:.4f}\n", simulation.series().back().coverage_union);
+  }
+  fmt::print("time in HI: {:.2f}% of robot-time, {} switches to HI\n", 100.0 * summary.hi_time_fraction,
+             summary.switches_to_hi);
+  fmt::print("messages: {} payload frames sent, {} confirmed, {} expired\n", summary.messages_sent,
+             summary.messages_confirmed, summary.messages_expired);
+}
+
+void run_command(const RunOptions& options) {
+  const ConfigSource source = options.config.source();
+  const ExperimentConfig config = parse_config(source);
+  Simulation simulation(config);
+  const bool snapshot = !options.snapshot_svg.empty() || !options.snapshot_csv.empty();
+  if (snapshot != options.snapshot_s.has_value()) {
+    fail("--snapshot T needs --svg FILE or --map-csv FILE, and they need --snapshot T");
+  }
+  if (options.robot >= simulation.spec().robot_count()) {
+    fail("--robot {} does not exist: the run has robots 0..{}", options.robot, simulation.spec().robot_count() - 1);
+  }
+  if (snapshot) {
+    const auto tick = static_cast<std::int64_t>(std::llround(*options.snapshot_s * kTicksPerSecond));
+    if (tick > config.duration.count()) {
+      fail("--snapshot {} is after the end of the run ({} s)", *options.snapshot_s, config.duration.count() / kTicksPerSecond);
+    }
+    simulation.run_until(Tick(tick));
+    take_snapshot(options, simulation);
+  }
+  simulation.run();
+  if (!options.out_csv.empty()) write_series_csv(options.out_csv, simulation.series());
+  if (!options.quiet) print_summary(config, simulation);
+}
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* command = app.add_subcommand(
+      "run", "Run the exploration experiment once (default 1200 s) and write its per-second metrics");
+  options->config.add_to(*command);
+  command->add_option("--out", options->out_csv,
+                      "Write the per-second series as CSV (header row; columns time_s, coverage, coverage_union, "
+                      "hi_fraction, messages_sent, messages_confirmed, messages_expired, false_occupied)");
+  command->add_option("--snapshot", options->snapshot_s, "Simulated time T in seconds at which to snapshot a robot's map")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--svg", options->snapshot_svg,
+                      "With --snapshot: draw the map (Unknown green, Frontier red, Free grey, Occupied black) over the arena");
+  command->add_option("--map-csv", options->snapshot_csv, "With --snapshot: write the map as CSV (cx,cy,status)");
+  command->add_option("--robot", options->robot, "Robot whose map --snapshot shows (0-based)")->capture_default_str();
+  command->add_flag("--quiet,-q", options->quiet, "Print no summary");
+  command->callback([options] { run_command(*options); });
+}
+
+}  // namespace
+}  // namespace mcswarm::cli
+
+MCSWARM_COMMAND(20, mcswarm::cli::add_run_command)

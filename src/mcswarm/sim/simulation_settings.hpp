@@ -1,0 +1,34 @@
+// Everything one simulated run depends on, as plain settings structs of the modules below.
+//
+// The experiment module reads these from TOML (experiment/config.hpp adds the sweep axes on top);
+// the simulation only consumes them. Defaults are the paper's experiment as the reference code
+// runs it, except the link model's k, which the paper sweeps (k = 1/4 here).
+#pragma once
+
+#include <cstdint>
+
+#include "mcswarm/app/cohesion_policy.hpp"
+#include "mcswarm/app/explorer_settings.hpp"
+#include "mcswarm/core/tick.hpp"
+#include "mcswarm/radio/link_model.hpp"
+#include "mcswarm/radio/mac_protocol.hpp"
+#include "mcswarm/robot/pipuck_spec.hpp"
+#include "mcswarm/world/arena_generator.hpp"
+
+namespace mcswarm {
+
+struct SimulationSettings {
+  Ticks duration = seconds_to_ticks(1200);        ///< simulated time per run
+  std::uint64_t seed = 1;                         ///< arena seed and seed of every random stream
+  ArenaGeneratorSettings arena;                   ///< the reference arena generator
+  PiPuckSpec robot;                               ///< the Pi-Puck
+  LinkModel link{PaperLinkModel::with_k(0.25)};   ///< radio propagation
+  MacSettings mac = MixedCriticalitySettings{};   ///< the MAC protocol and its buffers
+  ExplorerSettings explorer;                      ///< the explorer's weights and variants
+  CohesionPolicy cohesion = MixedCriticalityCohesion{};  ///< the paper's subject
+};
+
+/// The paper's k of the link model (1/dropoff factor), or 0 for models without one.
+double link_k(const LinkModel& link);
+
+}  // namespace mcswarm

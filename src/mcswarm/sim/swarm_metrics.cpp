@@ -1,0 +1,44 @@
+#include "mcswarm/sim/swarm_metrics.hpp"
+
+#include "mcswarm/core/assert.hpp"
+
+namespace mcswarm {
+
+void SwarmMetrics::absorb(std::span<const CellChange> changes) {
+  for (const CellChange& change : changes) {
+    const std::size_t cell = change.cell.linear();
+    const bool truly_free = !truth_->blocked(change.cell);
+    if (change.before == CellStatus::kFree) {
+      MCSWARM_ASSERT(free_marks_[cell] > 0, "a Free mark was removed that was never counted");
+      if (--free_marks_[cell] == 0 && truly_free) --union_free_;
+    }
+    if (change.after == CellStatus::kFree) {
+      if (free_marks_[cell]++ == 0 && truly_free) ++union_free_;
+    }
+    if (truly_free && change.before == CellStatus::kOccupied) --false_occupied_;
+    if (truly_free && change.after == CellStatus::kOccupied) ++false_occupied_;
+  }
+}
+
+SecondSample SwarmMetrics::sample(Tick now, std::span<const ExplorerController> controllers,
+                                  std::span<const MacProtocol> macs) const {
+  SecondSample s;
+  s.time_s = now.seconds();
+  std::uint64_t known = 0;
+  for (const auto& controller : controllers) known += static_cast<std::uint64_t>(controller.map().known_count());
+  s.coverage = static_cast<double>(known) / static_cast<double>(controllers.size() * kCellCount);
+  s.coverage_union = static_cast<double>(union_free_) / static_cast<double>(truth_->free_cell_count());
+  std::size_t in_hi = 0;
+  for (const auto& mac : macs) {
+    if (mac.criticality() == Criticality::kHi) ++in_hi;
+    const MacCounters& counters = mac.counters();
+    s.messages_sent += counters.payload_frames_sent;
+    s.messages_confirmed += counters.messages_confirmed;
+    s.messages_expired += counters.messages_expired;
+  }
+  s.hi_fraction = static_cast<double>(in_hi) / static_cast<double>(macs.size());
+  s.false_occupied = false_occupied_;
+  return s;
+}
+
+}  // namespace mcswarm
