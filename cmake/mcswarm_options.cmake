@@ -13,3 +13,5 @@ if(MCSWARM_SANITIZE)
                                                    -fno-sanitize-recover=all)
   target_link_options(mcswarm_options INTERFACE -fsanitize=address,undefined)
 endif()
+# The program version, recorded with every stored result.
+target_compile_definitions(mcswarm_options INTERFACE MCSWARM_VERSION="${PROJECT_VERSION}")
