@@ -1,0 +1,129 @@
+// A protocol-only experiment: static radio nodes, periodic traffic, no robots.
+//
+// `mcswarm radio` runs this. It places N nodes (on a line, on a circle, or from a file), gives
+// every node the same MAC and every buffer a queueing period, and runs the tick phases of the
+// simulation without motion or control: act, deliver, receive, then queue whatever traffic is due.
+// It answers the protocol researcher's questions without the exploration application on top: how
+// many messages does the network confirm, how long do they take, how much time do the nodes
+// spend in HI, as the distance (or the link model, or the threshold) changes.
+//
+// What is measured, per buffer:
+//  * at the sender (what the MAC itself knows): messages queued, refused (LO in HI), confirmed
+//    (enough acks; mixed-criticality only), expired, flushed (LO buffers at a switch to HI), still
+//    pending at the end; latency from the queue tick to the tick the head was removed as confirmed;
+//  * at the receivers (ground truth the MAC cannot see): messages that every other node received at
+//    least once, and the latency from the queue tick to the tick the last of them first got it.
+// Per node: the fraction of ticks in HI, switches to HI, and the fraction of the other nodes'
+// messages it received at least once. Latencies are in ticks (1 tick = 10 ms); percentiles
+// interpolate linearly between order statistics (numpy's default).
+//
+// Traffic: for buffer b with period P, node i queues one message at ticks 1 + floor(i P / N) + m P
+// (m = 0, 1, ...), in the sense phase, so the nodes' messages are spread evenly over the period.
+// Each payload carries the index of its message record, which is how receptions are attributed.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mcswarm/core/geometry.hpp"
+#include "mcswarm/core/tick.hpp"
+#include "mcswarm/radio/link_model.hpp"
+#include "mcswarm/radio/mac_protocol.hpp"
+
+namespace mcswarm {
+
+/// Node i at (i * spacing, 0): a line along x starting at the origin.
+std::vector<Vec2> line_layout(std::size_t nodes, double spacing);
+/// Node i at radius * (cos(2 pi i / N), sin(2 pi i / N)): evenly spaced on a circle round the origin.
+std::vector<Vec2> circle_layout(std::size_t nodes, double radius);
+/// One node per line "x,y" (metres). Blank lines, lines starting with '#' and a first line "x,y"
+/// are skipped. Errors name the file and line, e.g. "nodes.csv:3: expected two numbers 'x,y'".
+std::vector<Vec2> read_positions_csv(const std::filesystem::path& file);
+
+/// One buffer of traffic as `mcswarm radio --buffer` gives it: "NAME:CRIT:TTL:ACKS:PERIOD" with
+/// CRIT lo|hi, TTL a number of ticks or "never", ACKS a number or "all" (= nodes - 1), PERIOD the
+/// queueing period in ticks. E.g. "position:hi:80:9:100". Errors quote the spec.
+struct TrafficBuffer {
+  BufferSettings settings;
+  Ticks period{100};
+};
+TrafficBuffer parse_traffic_buffer(std::string_view spec, std::size_t nodes);
+
+struct RadioExperimentConfig {
+  std::vector<Vec2> positions;                     ///< metres, one per node (2..64 nodes)
+  LinkModel link;                                  ///< propagation model
+  MacSettings mac = MixedCriticalitySettings{};    ///< protocol and buffers, the same for every node
+  std::vector<Ticks> periods{Ticks(100), Ticks(100)};  ///< per MAC buffer: every node queues one message per period
+  Ticks duration = seconds_to_ticks(60);           ///< length of the run
+  std::uint64_t seed = 1;                          ///< seeds the link draws
+
+  /// Throws Error naming what is wrong (node count, periods, MAC and link settings).
+  void validate() const;
+};
+
+/// Order statistics of a set of latencies, in ticks; all 0 when there are none (count = 0).
+struct LatencySummary {
+  std::size_t count = 0;
+  double median = 0.0;
+  double p95 = 0.0;
+  double max = 0.0;
+};
+
+struct BufferReport {
+  std::string name;
+  std::optional<BufferSettings> settings{};  ///< criticality, TTL, acks (mixed-criticality only)
+  Ticks period{0};
+  BufferCounters counters{};                 ///< summed over the nodes
+  std::uint64_t pending = 0;                 ///< still queued at the end (mixed-criticality)
+  LatencySummary confirmation_latency{};     ///< queue -> removed as confirmed, at the sender
+  std::uint64_t received_by_all = 0;         ///< messages every other node received at least once
+  LatencySummary reception_latency{};        ///< queue -> the last peer's first reception
+
+  /// Confirmed messages per accepted message (0 if none were queued).
+  [[nodiscard]] double delivery_ratio() const;
+  /// Messages received by every peer per accepted message (0 if none were queued).
+  [[nodiscard]] double received_by_all_ratio() const;
+};
+
+struct NodeReport {
+  Vec2 position{};
+  double hi_fraction = 0.0;        ///< ticks in HI / ticks
+  std::uint64_t switches_to_hi = 0;
+  double received_fraction = 0.0;  ///< the other nodes' messages it received at least once, per message
+};
+
+struct RadioExperimentReport {
+  std::string link_description;    ///< e.g. "paper (pdr_max 0.95, d0 0.5 m, k 0.25 /m)"
+  std::string mac_name;
+  bool confirms = false;           ///< whether the MAC confirms messages (mixed-criticality)
+  Ticks duration{0};
+  std::uint64_t seed = 0;
+  std::vector<BufferReport> buffers;
+  std::vector<NodeReport> nodes;
+  double hi_fraction = 0.0;        ///< ticks in HI summed over nodes / (nodes * ticks)
+  std::uint64_t switches_to_hi = 0;
+  std::uint64_t switches_to_lo = 0;
+  MacCounters totals;              ///< summed over the nodes
+  std::uint64_t collisions = 0;    ///< receiver-ticks lost to two frames at once (see SlotMedium)
+};
+
+/// Runs the experiment (validates the config first).
+RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config);
+
+/// The report as the readable tables `mcswarm radio` prints.
+std::string format_radio_report(const RadioExperimentReport& report);
+
+/// The per-buffer numbers as CSV: a header, then one row per buffer; the run-wide numbers
+/// (hi_fraction, switches) are repeated on every row so that each row stands alone.
+void write_radio_report_csv(const RadioExperimentReport& report, std::ostream& out);
+
+/// A one-line description of a link model and its parameters.
+std::string describe_link(const LinkModel& link);
+
+}  // namespace mcswarm

@@ -1,0 +1,240 @@
+// Tests of experiment/radio_experiment: layouts, the positions file, traffic specs, exact numbers
+// for a loss-free run, laws of lossy runs (determinism, HI grows with distance), and the outputs.
+#include "mcswarm/experiment/radio_experiment.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "mcswarm/core/error.hpp"
+
+namespace mcswarm {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Layouts, LineAndCircle) {
+  const auto line = line_layout(4, 0.5);
+  ASSERT_EQ(line.size(), 4u);
+  EXPECT_EQ(line[0], (Vec2{0.0, 0.0}));
+  EXPECT_EQ(line[3], (Vec2{1.5, 0.0}));
+  const auto circle = circle_layout(4, 2.0);
+  ASSERT_EQ(circle.size(), 4u);
+  EXPECT_NEAR(circle[0].x, 2.0, 1e-15);
+  EXPECT_NEAR(circle[1].y, 2.0, 1e-15);  // node 1 at 90 degrees
+  EXPECT_NEAR(circle[2].x, -2.0, 1e-15);
+  for (const Vec2 p : circle) EXPECT_NEAR(norm(p), 2.0, 1e-15);
+}
+
+class PositionsFile : public ::testing::Test {
+ protected:
+  std::filesystem::path path = std::filesystem::temp_directory_path() / "mcswarm_radio_positions_test.csv";
+  void write(const std::string& text) { std::ofstream(path) << text; }
+  void TearDown() override { std::filesystem::remove(path); }
+};
+
+TEST_F(PositionsFile, ReadsXyLinesSkippingHeaderCommentsAndBlanks) {
+  write("x,y\n# two nodes\n0.5, -1\n\n  2e-1,3 \n");
+  const auto positions = read_positions_csv(path);
+  ASSERT_EQ(positions.size(), 2u);
+  EXPECT_EQ(positions[0], (Vec2{0.5, -1.0}));
+  EXPECT_EQ(positions[1], (Vec2{0.2, 3.0}));
+}
+
+TEST_F(PositionsFile, ErrorsNameTheFileAndLine) {
+  write("0,0\n1;2\n");
+  EXPECT_THAT(error_of([&] { (void)read_positions_csv(path); }),
+              HasSubstr(path.string() + ":2: expected two numbers 'x,y' in metres, got '1;2'"));
+  write("0,0\n1,abc\n");
+  EXPECT_THAT(error_of([&] { (void)read_positions_csv(path); }), HasSubstr(":2:"));
+  write("# nothing\n");
+  EXPECT_THAT(error_of([&] { (void)read_positions_csv(path); }), HasSubstr("no positions"));
+  EXPECT_THAT(error_of([&] { (void)read_positions_csv(path.string() + ".missing"); }), HasSubstr("cannot open"));
+}
+
+TEST(TrafficBuffer, ParsesTheFiveFields) {
+  const TrafficBuffer a = parse_traffic_buffer("position:hi:80:9:100", 10);
+  EXPECT_EQ(a.settings.name, "position");
+  EXPECT_EQ(a.settings.criticality, Criticality::kHi);
+  EXPECT_EQ(a.settings.ttl, Ticks(80));
+  EXPECT_EQ(a.settings.target_acks, 9u);
+  EXPECT_EQ(a.period, Ticks(100));
+  const TrafficBuffer b = parse_traffic_buffer("chat:lo:never:all:7", 5);
+  EXPECT_EQ(b.settings.criticality, Criticality::kLo);
+  EXPECT_FALSE(b.settings.ttl.has_value());
+  EXPECT_EQ(b.settings.target_acks, 4u);  // all = 5 - 1 peers
+  EXPECT_EQ(b.period, Ticks(7));
+}
+
+TEST(TrafficBuffer, ErrorsQuoteTheSpec) {
+  const auto error = [](std::string_view spec) { return error_of([&] { (void)parse_traffic_buffer(spec, 10); }); };
+  EXPECT_THAT(error("a:hi:80:9"), HasSubstr("--buffer 'a:hi:80:9': expected NAME:CRIT:TTL:ACKS:PERIOD (5 fields), got 4"));
+  EXPECT_THAT(error(":hi:80:9:100"), HasSubstr("the name is empty"));
+  EXPECT_THAT(error("a:mid:80:9:100"), HasSubstr("criticality must be lo or hi, not 'mid'"));
+  EXPECT_THAT(error("a:hi:soon:9:100"), HasSubstr("TTL must be a number of ticks >= 0 or 'never'"));
+  EXPECT_THAT(error("a:hi:80:0:100"), HasSubstr("ACKS must be a number >= 1 or 'all'"));
+  EXPECT_THAT(error("a:hi:80:10:100"), HasSubstr("ACKS 10 is more than the 9 other nodes could give"));
+  EXPECT_THAT(error("a:hi:80:9:0"), HasSubstr("PERIOD must be a number of ticks >= 1"));
+}
+
+RadioExperimentConfig paper_line(double spacing, LinkModel link) {
+  RadioExperimentConfig config;
+  config.positions = line_layout(10, spacing);
+  config.link = link;
+  return config;
+}
+
+TEST(RadioExperiment, LossFreeRunGivesTheExactLatencies) {
+  // Perfect links, 10 nodes, the paper's buffers, period 100 each, 60 s. Node i queues both
+  // buffers at q = 1 + 10 i + 100 m (sense phase). Its own slots are t = i + 1 (mod 10), so:
+  //   position: sent at q + i (node 0: q + 10), confirmed one round later: latency i + 10 (node 0: 20);
+  //   coverage: waits for position, sent at the slot position is confirmed in: latency i + 20 (node 0: 30).
+  // At the end (t = 6000): node 9's last position (q = 5991) would be confirmed at 6010, too late;
+  // coverage of nodes 8 and 9 likewise (5981 + 28 = 6009, 5991 + 29 = 6020): pending 1 and 2.
+  // Position latencies are 11..20, 60 of each but 59 of 19 (node 9): 599 values, the median is the
+  // 300th (rank 0.5 * 598 = 299, 0-based), which is the last of the five blocks 11..15: 15.
+  // Coverage: 21..30, 59 of 28 and of 29: 598 values, rank 298.5, between two 25s: 25.
+  const RadioExperimentReport report = run_radio_experiment(paper_line(0.5, PerfectLink{}));
+  ASSERT_EQ(report.buffers.size(), 2u);
+  const BufferReport& position = report.buffers[0];
+  const BufferReport& coverage = report.buffers[1];
+  EXPECT_EQ(position.name, "position");
+  EXPECT_EQ(position.counters.queued, 600u);
+  EXPECT_EQ(position.counters.confirmed, 599u);
+  EXPECT_EQ(position.pending, 1u);
+  EXPECT_EQ(position.counters.expired, 0u);
+  EXPECT_DOUBLE_EQ(position.delivery_ratio(), 599.0 / 600.0);
+  EXPECT_EQ(position.confirmation_latency.count, 599u);
+  EXPECT_EQ(position.confirmation_latency.median, 15.0);
+  EXPECT_EQ(position.confirmation_latency.max, 20.0);
+  EXPECT_EQ(coverage.counters.confirmed, 598u);
+  EXPECT_EQ(coverage.pending, 2u);
+  EXPECT_EQ(coverage.confirmation_latency.median, 25.0);
+  EXPECT_EQ(coverage.confirmation_latency.max, 30.0);
+  // Receivers hear a message in the tick it is sent: i ticks after queueing (node 0: 10); node 9's
+  // last coverage message (due at 6010) is never sent.
+  EXPECT_EQ(position.received_by_all, 600u);
+  EXPECT_EQ(position.reception_latency.median, 5.5);
+  EXPECT_EQ(coverage.received_by_all, 599u);
+  EXPECT_EQ(report.hi_fraction, 0.0);
+  EXPECT_EQ(report.switches_to_hi, 0u);
+  // Frames: every own slot sends one: 6000 ticks / 10 slots x 10 nodes.
+  EXPECT_EQ(report.totals.payload_frames_sent + report.totals.noop_frames_sent, 6000u);
+  EXPECT_EQ(report.totals.retransmissions, 0u);
+}
+
+TEST(RadioExperiment, SameSeedSameReportOtherSeedAnother) {
+  const RadioExperimentConfig config = paper_line(0.5, PaperLinkModel::with_k(0.5));
+  const std::string a = format_radio_report(run_radio_experiment(config));
+  EXPECT_EQ(a, format_radio_report(run_radio_experiment(config)));
+  RadioExperimentConfig other = config;
+  other.seed = 2;
+  EXPECT_NE(a, format_radio_report(run_radio_experiment(other)));
+}
+
+TEST(RadioExperiment, LawHiTimeGrowsAndDeliveryFallsAsTheLineStretches) {
+  // k = 1/2: at 0.05 m spacing every link is at 0.95 (LO is stable, section 3.6); at 0.5 m the
+  // line spans 4.5 m, where the end-to-end PDR is 0.95 / (1 + 8^2) = 0.0146.
+  const RadioExperimentReport tight = run_radio_experiment(paper_line(0.05, PaperLinkModel::with_k(0.5)));
+  const RadioExperimentReport wide = run_radio_experiment(paper_line(0.5, PaperLinkModel::with_k(0.5)));
+  EXPECT_LT(tight.hi_fraction, 0.05);
+  EXPECT_GT(wide.hi_fraction, 0.3);
+  EXPECT_GT(tight.buffers[0].delivery_ratio(), wide.buffers[0].delivery_ratio());
+  EXPECT_GT(wide.buffers[0].counters.expired, tight.buffers[0].counters.expired);
+  // The end nodes of the wide line are the ones in HI.
+  EXPECT_GT(wide.nodes.front().hi_fraction, wide.nodes[5].hi_fraction);
+  EXPECT_GT(wide.nodes.back().hi_fraction, wide.nodes[5].hi_fraction);
+}
+
+TEST(RadioExperiment, NaiveBroadcastDeliversWithoutConfirming) {
+  // Perfect links: one node talks per tick (listen before talk), every frame reaches everyone.
+  RadioExperimentConfig config = paper_line(0.5, PerfectLink{});
+  config.mac = NaiveBroadcastSettings{.repeats = 1};
+  const RadioExperimentReport report = run_radio_experiment(config);
+  EXPECT_FALSE(report.confirms);
+  EXPECT_EQ(report.mac_name, "naive-broadcast");
+  EXPECT_EQ(report.buffers[0].counters.confirmed, 0u);
+  EXPECT_EQ(report.buffers[0].received_by_all, 600u);
+  EXPECT_EQ(report.collisions, 0u);
+  EXPECT_EQ(report.totals.payload_frames_sent, 2 * 1200u);  // 1200 messages x 2 copies
+  EXPECT_EQ(report.totals.retransmissions, 1200u);
+  for (const NodeReport& node : report.nodes) EXPECT_DOUBLE_EQ(node.received_fraction, 1.0);
+}
+
+TEST(RadioExperiment, LoTrafficIsRefusedInHi) {
+  RadioExperimentConfig config = paper_line(0.6, PaperLinkModel::with_k(1.0));
+  MixedCriticalitySettings mac;
+  mac.buffers = {parse_traffic_buffer("alarm:hi:80:all:100", 10).settings,
+                 parse_traffic_buffer("chatter:lo:never:all:50", 10).settings};
+  config.mac = mac;
+  config.periods = {Ticks(100), Ticks(50)};
+  const RadioExperimentReport report = run_radio_experiment(config);
+  EXPECT_GT(report.buffers[1].counters.refused, 0u);
+  EXPECT_GT(report.buffers[1].counters.flushed, 0u);
+  EXPECT_EQ(report.buffers[0].counters.refused, 0u);
+  const BufferCounters& c = report.buffers[1].counters;
+  EXPECT_EQ(c.queued, c.confirmed + c.expired + c.flushed + report.buffers[1].pending);
+}
+
+TEST(RadioExperiment, ValidateNamesWhatIsWrong) {
+  RadioExperimentConfig config = paper_line(0.5, PerfectLink{});
+  config.periods = {Ticks(100)};
+  EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("1 periods for 2 MAC buffers"));
+  config.periods = {Ticks(100), Ticks(0)};
+  EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("buffer 1 has period 0 ticks"));
+  config = paper_line(0.5, PerfectLink{});
+  config.positions.resize(1);
+  EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("2..64 nodes, not 1"));
+  config = paper_line(0.5, PerfectLink{});
+  config.positions.resize(5);  // the paper's 9 acks cannot come from 4 peers
+  EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("radio.mac.buffers[0].target_acks must be <= 4"));
+}
+
+TEST(RadioExperiment, CsvHasOneRowPerBufferAndAsManyFieldsAsTheHeader) {
+  for (const MacSettings& mac : {MacSettings{MixedCriticalitySettings{}}, MacSettings{NaiveBroadcastSettings{}}}) {
+    RadioExperimentConfig config = paper_line(0.5, PaperLinkModel::with_k(0.5));
+    config.mac = mac;
+    config.duration = seconds_to_ticks(5);
+    std::ostringstream out;
+    write_radio_report_csv(run_radio_experiment(config), out);
+    std::istringstream in(out.str());
+    std::string header, row;
+    std::getline(in, header);
+    EXPECT_THAT(header, HasSubstr("buffer,criticality,ttl_ticks"));
+    const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+    int rows = 0;
+    while (std::getline(in, row)) {
+      EXPECT_EQ(fields(row), fields(header)) << row;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 2);
+  }
+}
+
+TEST(RadioExperiment, ReportTableShowsEveryBufferAndNode) {
+  const RadioExperimentReport report = run_radio_experiment(paper_line(0.5, PerfectLink{}));
+  const std::string table = format_radio_report(report);
+  EXPECT_THAT(table, HasSubstr("10 nodes, link perfect, MAC mixed-criticality, 60 s (6000 ticks), seed 1"));
+  // p95: rank 0.95 * 598 = 568.1, inside the last block (the 20s at 539..598).
+  EXPECT_THAT(table, HasSubstr("15 / 20 / 20  (150 ms)"));
+  EXPECT_THAT(table, HasSubstr("HI fraction 0.0000"));
+  EXPECT_THAT(table, HasSubstr("coverage"));
+  EXPECT_EQ(describe_link(PaperLinkModel::with_k(0.5)), "paper (pdr_max 0.95, d0 0.5 m, k 0.5 /m = 1/dropoff_factor 2 m)");
+}
+
+}  // namespace
+}  // namespace mcswarm
