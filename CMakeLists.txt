@@ -31,6 +31,7 @@ include(cmake/mcswarm_options.cmake)
 include(cmake/mcswarm_modules.cmake)
 
 add_subdirectory(apps/mcswarm)
+add_subdirectory(examples)
 if(MCSWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

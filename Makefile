@@ -22,8 +22,11 @@ build: configure
 test: build
 	ctest --preset $(PRESET)
 
+# The paper's study from the built-in config, figures and tables in $(RESULTS)/. Resumable: after an
+# interruption the same command does only the runs that are missing. ARGS passes further options,
+# e.g. make reproduce ARGS="--arenas 10".
 reproduce: build
-	$(MCSWARM) arena --seed 1 --svg $(RESULTS)/arena-seed1.svg
+	$(MCSWARM) reproduce --out $(RESULTS) $(ARGS)
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_bench; do $$b; done
