@@ -1,0 +1,33 @@
+// Tests of `mcswarm reproduce` (apps/mcswarm/command_reproduce.cpp), the main job, on a tiny study:
+// every output it promises exists, and a second start finds the study done.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
+
+namespace mcswarm::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ReproduceCli, WritesTheStoreTheCsvTheMapsAndEveryFigure) {
+  auto out = make_temp_file("reproduce");
+  std::filesystem::remove(out);
+  const auto first = run_mcswarm({"reproduce", "--out", out.string(), "--arenas", "1", "--duration", "3", "--jobs", "2"});
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+  EXPECT_THAT(first.out, HasSubstr("16 runs in"));  // 4 policies x 4 k x 1 arena
+  for (const char* file :
+       {"results.sqlite", "csv/runs.csv", "csv/series.csv", "maps/arena.json", "maps/map_constant.csv", "maps/map_none.csv",
+        "maps/map_constant.svg", "figures/fig1_maps.png", "figures/fig3_pdr.pdf", "figures/fig4_coverage_k_1-8_1-4.png",
+        "figures/fig5_coverage_k_1-2_1.pdf", "figures/fig_hi_fraction.png", "figures/coverage_table.md",
+        "figures/coverage_table.csv"}) {
+    const auto path = out / file;
+    EXPECT_TRUE(std::filesystem::exists(path) && std::filesystem::file_size(path) > 0) << file;
+  }
+  const auto second = run_mcswarm({"reproduce", "--out", out.string(), "--arenas", "1", "--duration", "3"});
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_THAT(second.out, HasSubstr("16 were already there, 0 run now"));
+}
+
+}  // namespace
+}  // namespace mcswarm::test
