@@ -13,24 +13,18 @@
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/experiment/result_store.hpp"
 #include "store_test_support.hpp"
+#include "../test_support.hpp"
 
 namespace mcswarm {
 namespace {
+
+using testing::failure_of;
 
 using ::testing::HasSubstr;
 
 std::vector<RunSpec> small_sweep() { return expand_sweep(testing::paper_axes({0.25, 1.0}, 3)); }  // 24 runs
 
 RunRecord quick_run(const RunSpec& spec) { return testing::synthetic_run(spec, 5); }
-
-std::string failure_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
 
 TEST(ResolveJobs, ZeroMeansOnePerCore) {
   EXPECT_GE(resolve_jobs(0), 1U);

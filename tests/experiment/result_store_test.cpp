@@ -14,9 +14,12 @@
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/experiment/batch_runner.hpp"
 #include "store_test_support.hpp"
+#include "../test_support.hpp"
 
 namespace mcswarm {
 namespace {
+
+using testing::failure_of;
 
 using ::testing::HasSubstr;
 using testing::synthetic_run;
@@ -33,15 +36,6 @@ const std::string kConfig =
 
 ExperimentIdentity identity_for(const std::vector<SweepAxis>& axes, std::string config = kConfig) {
   return {std::move(config), "0.1.0", describe_sweep(axes)};
-}
-
-std::string failure_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "(no error)";
 }
 
 // One SQL count, through a connection of its own (independent of ResultStore).

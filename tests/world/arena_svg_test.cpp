@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mcswarm/world/arena_generator.hpp"
+#include "../test_support.hpp"
 
 namespace mcswarm {
 namespace {
@@ -17,12 +18,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t count = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++count;
-  return count;
-}
+using testing::count_of;
 
 /// The text between `<g class="name">` and its closing tag (groups of draw_arena do not nest
 /// except robot/obstacle groups inside their layer, which end before the layer does).

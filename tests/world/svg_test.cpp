@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mcswarm/core/error.hpp"
+#include "../test_support.hpp"
 
 namespace mcswarm {
 namespace {
@@ -20,12 +21,7 @@ using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t count = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++count;
-  return count;
-}
+using testing::count_of;
 
 const WorldRect kArenaView{{-3.0, -3.0}, {3.0, 3.0}};
 
