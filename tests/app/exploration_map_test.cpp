@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cfloat>
+#include <cmath>
 #include <cstdlib>
 #include <deque>
 #include <vector>
@@ -34,11 +35,72 @@ TEST(CellOf, OffTheGridIsInvalid) {
   EXPECT_TRUE((CellIndex{60, 0}).valid());
 }
 
+TEST(CellOf, IsLroundOfTenTimesThePosition) {
+  // cell_of rounds without calling lround; it must agree with it everywhere, in particular on
+  // halves (2.5 -> 3, -2.5 -> -3), next to them, and on values just below a half whose sum with
+  // 0.5 would round up (0.49999999999999994).
+  std::vector<double> positions = {0.0, -0.0, 0.049999999999999996, -0.049999999999999996};
+  for (int k = -31; k <= 31; ++k) {
+    for (const double half : {0.5, -0.5}) {
+      double up = (k + half) / 10.0;
+      double down = up;
+      positions.push_back(up);
+      for (int step = 0; step < 3; ++step) {
+        up = std::nextafter(up, 10.0);
+        down = std::nextafter(down, -10.0);
+        positions.push_back(up);
+        positions.push_back(down);
+      }
+    }
+  }
+  RandomStream random(stream_key(3, StreamKind::kNodePlacement, 0));
+  for (int i = 0; i < 100000; ++i) positions.push_back(random.uniform(-3.2, 3.2));
+  for (const double p : positions) {
+    const int expected = static_cast<int>(std::lround(kCellsPerMetre * p)) + kGridOffset;
+    ASSERT_EQ(cell_of({p, -p}), (CellIndex{expected, static_cast<int>(std::lround(kCellsPerMetre * -p)) + kGridOffset}))
+        << p;
+  }
+}
+
+TEST(CellCentre, IsTheDivisionBitForBit) {
+  // The centres of grid cells come from a table the compiler filled; they must be the run-time
+  // quotients exactly, and cells off the grid still get theirs.
+  for (int cx = -3; cx < kGridSize + 3; ++cx) {
+    for (const int cy : {-2, 0, 17, 60, 63}) {
+      volatile double divisor = kCellsPerMetre;  // volatile: divide at run time
+      const Vec2 expected{static_cast<double>(cx - kGridOffset) / divisor, static_cast<double>(cy - kGridOffset) / divisor};
+      ASSERT_EQ(cell_centre({cx, cy}), expected) << cx << ", " << cy;
+    }
+  }
+}
+
 TEST(CellCentre, MultiplesOfATenthFromMinusThreeToThree) {
   EXPECT_EQ(cell_centre({0, 0}), (Vec2{-3.0, -3.0}));
   EXPECT_EQ(cell_centre({60, 60}), (Vec2{3.0, 3.0}));
   EXPECT_EQ(cell_centre({31, 29}), (Vec2{0.1, -0.1}));
   EXPECT_EQ((CellIndex{2, 5}).linear(), 2u * 61u + 5u);
+}
+
+TEST(SquaredDistanceLimit, ComparingSquaresIsComparingDistancesExactly) {
+  // d2 < limit must hold exactly when sqrt(d2) < distance, also for squares a few ulps around
+  // distance^2 where the rounding of sqrt decides.
+  RandomStream random(stream_key(5, StreamKind::kNodePlacement, 0));
+  for (const double distance : {0.01, 0.1, 0.3, 1.0 / 3.0, 2.5}) {
+    const double limit = squared_distance_limit(distance);
+    EXPECT_LT(std::sqrt(std::nextafter(limit, 0.0)), distance);
+    EXPECT_GE(std::sqrt(limit), distance);
+    std::vector<double> squares = {0.0, distance * distance, limit};
+    double up = limit;
+    double down = limit;
+    for (int k = 0; k < 8; ++k) {
+      up = std::nextafter(up, 1e9);
+      down = std::nextafter(down, 0.0);
+      squares.push_back(up);
+      squares.push_back(down);
+    }
+    for (int i = 0; i < 10000; ++i) squares.push_back(random.uniform(0.0, 2.0) * distance * distance);
+    for (const double d2 : squares) ASSERT_EQ(d2 < limit, std::sqrt(d2) < distance) << distance << " " << d2;
+  }
 }
 
 TEST(ChebyshevDistance, LargerOfTheTwoOffsets) {

@@ -106,6 +106,24 @@ TEST_F(Explorer, ArrivalMarksTheCellFreeAndSendsOneCoverageThenOnePositionMessag
   EXPECT_EQ(robot.counters().decisions, 1u);
 }
 
+TEST_F(Explorer, AReusedOutputHoldsOnlyTheLatestStep) {
+  // The simulation passes the same output to every step: the arrival's two messages must not
+  // linger into the next step, which sends nothing, and the wheels are the latest step's.
+  ExplorerController reused = make();
+  ExplorerController fresh = make();
+  ControlOutput out;
+  reused.step(at(1, {0.0, 0.0}), out);
+  const ControlOutput first = fresh.step(at(1, {0.0, 0.0}));
+  EXPECT_EQ(out.messages.size(), 2U);
+  EXPECT_EQ(out.wheels, first.wheels);
+  reused.step(at(2, {0.01, 0.0}), out);
+  const ControlOutput second = fresh.step(at(2, {0.01, 0.0}));
+  EXPECT_TRUE(out.messages.empty());
+  EXPECT_TRUE(second.messages.empty());
+  EXPECT_EQ(out.wheels, second.wheels);
+  EXPECT_EQ(reused.wheels(), out.wheels);
+}
+
 TEST_F(Explorer, TheDecisionPenalisesTheCellTheRobotCameFromAndPrevIsUpdatedAfterIt) {
   ExplorerController robot = make();
   EXPECT_FALSE(robot.last_choice().has_value());

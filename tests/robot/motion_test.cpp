@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "mcswarm/robot/swarm_body.hpp"
 #include "test_arena.hpp"
@@ -45,6 +48,36 @@ TEST(MotionTargets, FromWheelSpeeds) {
   EXPECT_NEAR(arc.velocity.x, 0.0, 1e-17);
   EXPECT_DOUBLE_EQ(arc.velocity.y, 0.05);
   EXPECT_NEAR(arc.angular_velocity, 1.0619469027, 1e-9);
+}
+
+TEST(MotionTargets, SpinsSkipTheSincosButNotASingleBit) {
+  // With no linear speed the target velocity is a signed zero worked out without cos and sin; it
+  // must carry exactly the signs cos(h) * speed and sin(h) * speed would, for +0 and -0 speeds,
+  // at the quadrant boundaries and anywhere in [-pi, pi] (and beyond, where sincos is called).
+  const PiPuckSpec spec;
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  std::vector<double> headings = {0.0, -0.0, kPi, -kPi, 4.0, -4.0, 3 * kPi};
+  for (const double edge : {kPi / 2, -kPi / 2, kPi, -kPi, 0.0}) {
+    double up = edge;
+    double down = edge;
+    for (int k = 0; k < 3; ++k) {
+      up = std::nextafter(up, 10.0);
+      down = std::nextafter(down, -10.0);
+      headings.push_back(up);
+      headings.push_back(down);
+    }
+  }
+  for (int i = 0; i <= 2000; ++i) headings.push_back(-kPi + 2 * kPi * i / 2000.0);
+  for (const double h : headings) {
+    for (const WheelCommand c : {WheelCommand{-0.1, 0.1}, WheelCommand{0.07, -0.07}, WheelCommand{0.0, 0.0},
+                                 WheelCommand{-0.0, -0.0}}) {
+      const double speed = 0.5 * (c.left + c.right);
+      const MotionTargets t = motion_targets(spec, h, c);
+      ASSERT_EQ(bits(t.velocity.x), bits(std::cos(h) * speed)) << h;
+      ASSERT_EQ(bits(t.velocity.y), bits(std::sin(h) * speed)) << h;
+      ASSERT_EQ(t.angular_velocity, (c.right - c.left) / spec.wheel_base);
+    }
+  }
 }
 
 TEST(Substep, ServoLimitsFromTheSpec) {

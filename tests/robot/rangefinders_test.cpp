@@ -154,5 +154,35 @@ TEST(Rangefinders, FastPathAgreesWithTheFullCast) {
   EXPECT_GT(seen, 1000);
 }
 
+TEST(Rangefinders, ReadingAllAtOnceGivesEveryRobotsOwnReadings) {
+  // read_all_rangefinders tests each pair of robots once; the readings must be those of
+  // read_rangefinders bit for bit, in crowds (robots in reach of each other) and near walls.
+  const StaticScene scene(walled_arena({Box{"box", {0.4, 0.3}, {0.2, 0.2}, 31}, Cylinder{"cyl", {-0.5, -0.4}, 0.1}}));
+  const PiPuckSpec spec;
+  RandomStream random(stream_key(12, StreamKind::kNodePlacement, 0));
+  int hits = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec2 centre{random.uniform(-2.6, 2.6), random.uniform(-2.6, 2.6)};
+    std::vector<BodyState> bodies;
+    while (bodies.size() < 10) {
+      const Vec2 p = centre + Vec2{random.uniform(-0.4, 0.4), random.uniform(-0.4, 0.4)};
+      bool clear = true;
+      for (const StaticShape& shape : scene.shapes()) clear = clear && surface_distance(shape, p).distance > 0.0362;
+      for (const BodyState& b : bodies) clear = clear && distance(b.pose.position, p) > 0.0724;
+      if (clear) bodies.push_back(at_rest(p, random.uniform(-kPi, kPi)));
+    }
+    std::vector<RangeReadings> all(bodies.size());
+    read_all_rangefinders(spec, scene, bodies, all);
+    for (std::size_t self = 0; self < bodies.size(); ++self) {
+      const RangeReadings one = read_rangefinders(spec, scene, bodies, self);
+      for (std::size_t k = 0; k < kRangefinderCount; ++k) {
+        ASSERT_EQ(all[self][k], one[k]) << "trial " << trial << " robot " << self << " sensor " << k;
+        hits += one[k] < 0.1 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(hits, 5000);
+}
+
 }  // namespace
 }  // namespace mcswarm

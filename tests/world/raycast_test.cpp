@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -255,6 +257,68 @@ TEST(StaticScene, EmptyArena) {
   EXPECT_TRUE(scene.shapes().empty());
   EXPECT_TRUE(scene.shapes_near({0, 0}, 10.0).empty());
   EXPECT_FALSE(scene.cast_ray({0, 0}, {1, 0}, 10.0));
+}
+
+TEST(StaticScene, CandidateCastsMatchBruteForceAlsoWhenGrazing) {
+  // The candidate cast skips shapes whose bounding rectangle the ray's misses. Rays that end on a
+  // face, run along one, or stop just short of one must give exactly the brute-force answer.
+  const StaticScene scene(test_arena());
+  SmallIndexSet all;
+  for (std::size_t i = 0; i < scene.shapes().size(); ++i) all.insert(i);
+  struct Ray {
+    Vec2 origin, direction;
+    double range;
+  };
+  std::vector<Ray> rays = {
+      {{2.9, 0.0}, {1, 0}, 0.095},                      // ends exactly on the east wall's face x = 2.995
+      {{2.9, 0.0}, {1, 0}, std::nextafter(0.095, 0.0)},  // stops just short of it
+      {{0.0, 2.995}, {1, 0}, 0.1},                      // along the north wall's face
+      {{0.0, 2.995 - 1e-12}, {1, 0}, 0.1},              // just below that face
+      {{0.1, -2.1}, {0, 1}, 0.1},                       // ends exactly on box-s-0's face y = -2.0
+      {{0.1, -2.1}, {0, 1}, std::nextafter(0.1, 0.0)},  // stops just short of it
+      {{0.0, -2.1}, {0, 1}, 0.2},                       // along box-s-0's side x = 0
+      {{1.6, -1.5}, {0, 1}, 0.3},                       // grazes cyl-l-0 at (1.6, -1.2), at the limit
+      {{1.6 - 1e-12, -1.5}, {0, 1}, 0.3},               // passes just beside it
+  };
+  RandomStream random(stream_key(3, StreamKind::kNodePlacement, 99));
+  for (int i = 0; i < 40000; ++i)
+    rays.push_back({{random.uniform(-3.1, 3.1), random.uniform(-3.1, 3.1)}, unit_vector(random.uniform(-kPi, kPi)),
+                    random.uniform(0.0, 0.15)});
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Ray& r = rays[i];
+    const auto expected = brute_force_cast(scene, r.origin, r.direction, r.range);
+    const auto got = scene.cast_ray(r.origin, r.direction, r.range, all);
+    ASSERT_EQ(expected.has_value(), got.has_value()) << "ray " << i;
+    if (expected) {
+      EXPECT_EQ(expected->distance, got->distance) << "ray " << i;
+      EXPECT_EQ(expected->shape, got->shape) << "ray " << i;
+    }
+  }
+}
+
+TEST(StaticScene, ClearanceIsALowerBoundOnTheDistanceToEverySurface) {
+  // The clearance may be pessimistic, never optimistic: at no point is a surface nearer than it,
+  // also outside the walls and inside obstacles (where it is negative). It stays below the bin
+  // margin, and away from every shape it is close to that margin.
+  const StaticScene scene(test_arena());
+  RandomStream random(stream_key(4, StreamKind::kNodePlacement, 99));
+  for (int i = 0; i < 100000; ++i) {
+    const Vec2 p{random.uniform(-3.5, 3.5), random.uniform(-3.5, 3.5)};
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const StaticShape& shape : scene.shapes()) nearest = std::min(nearest, surface_distance(shape, p).distance);
+    const double clearance = scene.clearance(p);
+    ASSERT_LE(clearance, nearest) << p.x << ", " << p.y;
+    ASSERT_LT(clearance, StaticScene::kBinMargin);
+    // The bound is at most a cell diagonal (0.0707 m) pessimistic: half of it from the point to its
+    // cell's centre, half subtracted there. And it is capped at the margin.
+    ASSERT_GE(clearance, std::min(nearest, StaticScene::kBinMargin) - 0.0708) << p.x << ", " << p.y;
+  }
+  EXPECT_GT(scene.clearance({0.0, 0.0}), 0.14);  // open space
+}
+
+TEST(StaticScene, ClearanceOfAnEmptySceneIsInfinite) {
+  const StaticScene scene{Arena{}};
+  EXPECT_EQ(scene.clearance({0.0, 0.0}), std::numeric_limits<double>::infinity());
 }
 
 TEST(StaticScene, RejectsTooManyShapes) {

@@ -24,26 +24,11 @@ int nearest_row_distance(std::uint64_t column, int cy) {
   return best;
 }
 
-/// Grid positions are bounded far below this; it only keeps lround away from overflow.
-constexpr double kLroundLimit = 1.0e6;
-
-int grid_index(double metres) {
-  if (!(std::fabs(metres) < kLroundLimit)) return -1;  // also catches NaN
-  return static_cast<int>(std::lround(kCellsPerMetre * metres)) + kGridOffset;
-}
-
 }  // namespace
-
-CellIndex cell_of(Vec2 position) { return {grid_index(position.x), grid_index(position.y)}; }
 
 ExplorationMap::ExplorationMap() {
   cells_.fill(CellStatus::kUnknown);
   changes_.reserve(kChangeLogReserve);
-}
-
-CellStatus ExplorationMap::status(CellIndex cell) const {
-  MCSWARM_ASSERT(cell.valid(), "map query outside the 61 x 61 grid");
-  return cells_[cell.linear()];
 }
 
 void ExplorationMap::set(CellIndex cell, CellStatus value) {

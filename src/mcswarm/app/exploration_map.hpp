@@ -24,9 +24,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
+#include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/geometry.hpp"
 
 namespace mcswarm {
@@ -49,18 +51,62 @@ struct CellIndex {
   friend constexpr bool operator==(CellIndex, CellIndex) = default;
 };
 
-/// The cell containing a position (metres). The result is invalid when the position is off the grid.
-CellIndex cell_of(Vec2 position);
+namespace detail {
+/// Grid positions are bounded far below this; it only keeps the rounding below away from overflow.
+inline constexpr double kGridIndexLimit = 1.0e6;
 
-/// The centre of a cell in metres: ((cx - 30) / 10, (cy - 30) / 10).
+/// lround(10 * metres) + 30, or -1 for a position too far out to be anywhere near the grid (or NaN).
+inline int grid_index(double metres) {
+  if (!(std::fabs(metres) < kGridIndexLimit)) return -1;
+  // std::lround (halves away from zero) without its library call, which cost more than the rest
+  // of a control step's cell look-ups: truncate, then round by the fraction, which v - trunc(v)
+  // gives exactly.
+  const double v = kCellsPerMetre * metres;
+  auto rounded = static_cast<int>(v);
+  const double fraction = v - static_cast<double>(rounded);
+  if (fraction >= 0.5) ++rounded;
+  else if (fraction <= -0.5) --rounded;
+  return rounded + kGridOffset;
+}
+}  // namespace detail
+
+/// The cell containing a position (metres). The result is invalid when the position is off the grid.
+inline CellIndex cell_of(Vec2 position) { return {detail::grid_index(position.x), detail::grid_index(position.y)}; }
+
+namespace detail {
+/// (index - 30) / 10: the centre coordinate of a cell column or row, m.
+constexpr double centre_coordinate(int index) { return static_cast<double>(index - kGridOffset) / kCellsPerMetre; }
+
+/// centre_coordinate of every column (or row) of the grid, worked out by the compiler with the same
+/// correctly rounded division: a control step needs a few cell centres, and a division costs as
+/// much as the rest of the steering arithmetic.
+inline constexpr std::array<double, kGridSize> kCentreCoordinates = [] {
+  std::array<double, kGridSize> coordinates{};
+  for (int i = 0; i < kGridSize; ++i) coordinates[static_cast<std::size_t>(i)] = centre_coordinate(i);
+  return coordinates;
+}();
+}  // namespace detail
+
+/// The centre of a cell in metres: ((cx - 30) / 10, (cy - 30) / 10), also for a cell off the grid.
 constexpr Vec2 cell_centre(CellIndex cell) {
-  return {static_cast<double>(cell.cx - kGridOffset) / kCellsPerMetre,
-          static_cast<double>(cell.cy - kGridOffset) / kCellsPerMetre};
+  if (!cell.valid()) return {detail::centre_coordinate(cell.cx), detail::centre_coordinate(cell.cy)};
+  return {detail::kCentreCoordinates[static_cast<std::size_t>(cell.cx)],
+          detail::kCentreCoordinates[static_cast<std::size_t>(cell.cy)]};
 }
 
 /// Euclidean distance in metres computed as the reference does, sqrt(dx^2 + dy^2) rather than
 /// std::hypot: the two can differ in the last bit, and scores are compared exactly.
 inline double euclidean_distance(Vec2 a, Vec2 b) { return std::sqrt(squared_norm(a - b)); }
+
+/// The least double x with sqrt(x) >= distance (distance > 0). The square root is correctly rounded
+/// and never decreases as x grows, so `euclidean_distance(a, b) < distance` is exactly
+/// `squared_norm(a - b) < squared_distance_limit(distance)`, which needs no square root.
+inline double squared_distance_limit(double distance) {
+  double x = distance * distance;
+  while (x > 0.0 && std::sqrt(x) >= distance) x = std::nextafter(x, 0.0);
+  while (std::sqrt(x) < distance) x = std::nextafter(x, std::numeric_limits<double>::infinity());
+  return x;
+}
 
 /// Chebyshev distance in cells, max(|dcx|, |dcy|).
 constexpr int chebyshev_distance(CellIndex a, CellIndex b) {
@@ -100,7 +146,10 @@ class ExplorationMap {
 
   ExplorationMap();
 
-  [[nodiscard]] CellStatus status(CellIndex cell) const;
+  [[nodiscard]] CellStatus status(CellIndex cell) const {
+    MCSWARM_ASSERT(cell.valid(), "map query outside the 61 x 61 grid");
+    return cells_[cell.linear()];
+  }
   [[nodiscard]] bool is_frontier(CellIndex cell) const { return status(cell) == CellStatus::kFrontier; }
 
   /// A local observation: store `value` (Free or Occupied), overwriting whatever the cell held.
@@ -115,11 +164,7 @@ class ExplorationMap {
   [[nodiscard]] int known_count() const { return known_count_; }
   [[nodiscard]] int frontier_count() const { return frontier_count_; }
 
-  /// Euclidean distance in metres computed as the reference does, sqrt(dx^2 + dy^2) rather than
-/// std::hypot: the two can differ in the last bit, and scores are compared exactly.
-inline double euclidean_distance(Vec2 a, Vec2 b) { return std::sqrt(squared_norm(a - b)); }
-
-/// Chebyshev distance in cells from `cell` to the nearest frontier, obstacles ignored; DBL_MAX when
+  /// Chebyshev distance in cells from `cell` to the nearest frontier, obstacles ignored; DBL_MAX when
   /// there is no frontier (the reference's FrontierDistance).
   [[nodiscard]] double frontier_distance(CellIndex cell) const;
   /// `frontier_distance` of each of the nine candidates around `centre`, in candidate order, from

@@ -24,13 +24,14 @@ ExplorerController::ExplorerController(NodeId self, Pose initial_pose, const Exp
       goal_(cell_of(initial_pose.position)),
       prev_(goal_) {
   validate(settings_);
+  arrival_squared_limit_ = squared_distance_limit(settings_.arrival_radius);
   if (!goal_.valid())
     fail("explorer node{}: start position ({}, {}) m is outside the 61 x 61 map (+-3.05 m)", self.value(),
          initial_pose.position.x, initial_pose.position.y);
 }
 
-ControlOutput ExplorerController::step(const Perception& in) {
-  ControlOutput out;
+void ExplorerController::step(const Perception& in, ControlOutput& out) {
+  out.messages.clear();
   const Tick now = in.now;
   const auto stuck_limit = static_cast<int>(settings_.stuck_after.count());
   const auto very_stuck_limit = static_cast<int>(settings_.very_stuck_after.count());
@@ -41,9 +42,10 @@ ControlOutput ExplorerController::step(const Perception& in) {
   const CellIndex cur = cell_of(in.pose.position);
   MCSWARM_ASSERT(cur.valid(), "a robot left the 61 x 61 map");
 
-  // 2. Obstacles seen by the rangefinders.
+  // 2. Obstacles seen by the rangefinders (most steps see none, and skip the call).
   bool clear = true;
-  mark_occupied_from_ranges(in, cur, clear, out);
+  if (std::any_of(in.ranges.begin(), in.ranges.end(), [&](double r) { return r < settings_.obstacle_range; }))
+    mark_occupied_from_ranges(in, cur, clear, out);
 
   // 3. Very stuck: give the goal up for good. The re-plan is centred on the blacklisted goal (its
   //    own score is now -DBL_MAX), so the new goal is one of its neighbours; it is not marked Occupied.
@@ -71,7 +73,9 @@ ControlOutput ExplorerController::step(const Perception& in) {
 
   // 5. Arrival. A dwelling robot (its new goal is its own cell) arrives again next tick, so it
   //    re-plans and sends a Free message every tick, as the reference does.
-  if (euclidean_distance(cell_centre(goal_), in.pose.position) < settings_.arrival_radius) {
+  // The reference's euclidean_distance(goal centre, position) < arrival_radius, without the wait
+  // for a square root on every step.
+  if (squared_norm(cell_centre(goal_) - in.pose.position) < arrival_squared_limit_) {
     stuck_ = 0;
     if (clear) {
       map_.set(cur, CellStatus::kFree);
@@ -88,9 +92,11 @@ ControlOutput ExplorerController::step(const Perception& in) {
   if (in.received != nullptr) receive(*in.received, now);
 
   // 7. Drive.
-  wheels_ = steer(in.pose);
-  out.wheels = wheels_;
-  return out;
+  // Both copies from the local: reading wheels_ back right after its two halves were stored would
+  // stall on store forwarding.
+  const WheelCommand wheels = steer(in.pose);
+  wheels_ = wheels;
+  out.wheels = wheels;
 }
 
 void ExplorerController::mark_occupied_from_ranges(const Perception& in, CellIndex cur, bool& clear,
@@ -152,13 +158,16 @@ WheelCommand ExplorerController::steer(const Pose& pose) const {
   if (std::isnan(error)) error = 0.0;
   const double horizon = settings_.steering_horizon;
   const double cap = spec_.max_wheel_speed;
-  // Forward request: what would close the distance in one horizon, scaled down with the heading
-  // error and zero when the goal is behind. It only ever limits the speed while dwelling.
-  const double forward = std::fabs(error) < std::numbers::pi / 2 ? std::cos(error) * euclidean_distance(cell_centre(goal_), pose.position) / horizon : 0.0;
   // Turn term: the wheel speed difference that would remove the heading error in one horizon.
   const double turn = error * 0.5 * spec_.wheel_base / horizon;
   WheelCommand wheels;
   if (std::fabs(turn) < cap) {
+    // Forward request: what would close the distance in one horizon, scaled down with the heading
+    // error and zero when the goal is behind. It only ever limits the speed while dwelling. (Only
+    // worked out here: a robot spinning on the spot does not need its cosine.)
+    const double forward = std::fabs(error) < std::numbers::pi / 2
+                               ? std::cos(error) * euclidean_distance(cell_centre(goal_), pose.position) / horizon
+                               : 0.0;
     const double linear = std::min(forward, cap - std::fabs(turn));
     wheels = {linear + turn, linear - turn};
   } else {

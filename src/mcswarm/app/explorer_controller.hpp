@@ -77,6 +77,8 @@ class OutgoingMessages {
   static constexpr std::size_t kCapacity = kRangefinderCount + 4;
 
   void push(ExplorerBuffer buffer, const Payload& payload);
+  /// Drops every message (the slots are kept, not cleared).
+  void clear() { count_ = 0; }
   [[nodiscard]] std::span<const OutgoingMessage> items() const { return {items_.data(), count_}; }
   [[nodiscard]] std::size_t size() const { return count_; }
   [[nodiscard]] bool empty() const { return count_ == 0; }
@@ -107,8 +109,16 @@ class ExplorerController {
   ExplorerController(NodeId self, Pose initial_pose, const ExplorerSettings& settings, const CohesionPolicy& cohesion,
                      const PiPuckSpec& spec);
 
-  /// One control step (see the header comment for its seven parts).
-  ControlOutput step(const Perception& perception);
+  /// One control step (see the header comment for its seven parts), written into `out`, whose
+  /// earlier messages are dropped. The simulation reuses one output for all steps, which spares
+  /// clearing its 12 message slots (240 bytes) per robot per tick.
+  void step(const Perception& perception, ControlOutput& out);
+  /// The same into a fresh output.
+  ControlOutput step(const Perception& perception) {
+    ControlOutput out;
+    step(perception, out);
+    return out;
+  }
 
   [[nodiscard]] NodeId id() const { return self_; }
   [[nodiscard]] const ExplorationMap& map() const { return map_; }
@@ -156,6 +166,8 @@ class ExplorerController {
   WheelCommand wheels_;
   std::optional<TargetChoice> last_choice_;
   ExplorerCounters counters_;
+  /// squared_distance_limit(arrival_radius), for the arrival test.
+  double arrival_squared_limit_ = 0.0;
 };
 
 }  // namespace mcswarm

@@ -57,9 +57,20 @@ constexpr Vec2 rotated(Vec2 a, double cos_angle, double sin_angle) {
   return {cos_angle * a.x - sin_angle * a.y, sin_angle * a.x + cos_angle * a.y};
 }
 
-/// An angle brought into [-pi, pi].
+/// An angle brought into [-pi, pi]: exactly std::remainder(radians, 2 pi), bit for bit.
 inline double wrap_angle(double radians) {
-  return std::remainder(radians, 2.0 * std::numbers::pi);
+  // The controller wraps a difference of two angles every tick, so the usual arguments lie within
+  // +-2 pi, where the remainder needs no library call (which costs more than the rest of the
+  // steering). The remainder is exact, and so are these shortcuts: up to pi the quotient rounds to
+  // 0 (at exactly +-pi, a tie, to even), and beyond it to +-1, where x -+ 2 pi is exact by Sterbenz's
+  // lemma (pi <= |x| <= 2 * 2 pi). A zero result (x = +-2 pi) takes the sign of x, as remainder's does.
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  if (std::fabs(radians) <= std::numbers::pi) return radians;
+  if (std::fabs(radians) <= kTwoPi) {
+    const double r = radians > 0.0 ? radians - kTwoPi : radians + kTwoPi;
+    return r != 0.0 ? r : std::copysign(0.0, radians);
+  }
+  return std::remainder(radians, kTwoPi);
 }
 
 constexpr double degrees_to_radians(double degrees) { return degrees * (std::numbers::pi / 180.0); }

@@ -21,7 +21,9 @@
 // contact resolution (contacts.hpp) between them.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <numbers>
 
 #include "mcswarm/core/geometry.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
@@ -48,7 +50,20 @@ struct MotionTargets {
 };
 
 /// The targets of one tick for a body whose heading at the start of the tick is `heading`.
-[[nodiscard]] MotionTargets motion_targets(const PiPuckSpec& spec, double heading, WheelCommand command);
+[[nodiscard]] inline MotionTargets motion_targets(const PiPuckSpec& spec, double heading, WheelCommand command) {
+  const double speed = 0.5 * (command.left + command.right);
+  const double angular = (command.right - command.left) / spec.wheel_base;
+  if (speed == 0.0 && std::fabs(heading) <= std::numbers::pi) {
+    // A spin on the spot (a quarter of all robot ticks): the velocity target is the cosine and the
+    // sine times a zero, i.e. a zero whose sign is the product of the signs, which needs no sincos
+    // call. Within [-pi, pi] the cosine is negative exactly beyond +-pi/2 (it is never zero: no
+    // double is an odd multiple of pi/2), and the sine has the sign of the heading (sin(-0) = -0).
+    const double cos_sign = std::fabs(heading) > std::numbers::pi / 2 ? -1.0 : 1.0;
+    const double sin_sign = std::signbit(heading) ? -1.0 : 1.0;
+    return {{cos_sign * speed, sin_sign * speed}, angular};
+  }
+  return {unit_vector(heading) * speed, angular};
+}
 
 /// The duration of a sub-step and the servo limits per sub-step, derived from the spec.
 struct Substep {
@@ -58,10 +73,32 @@ struct Substep {
 };
 [[nodiscard]] Substep substep_of(const PiPuckSpec& spec);
 
+// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline.
+
 /// First part of a sub-step: move the body with its current velocities.
-void integrate_pose(BodyState& body, const Substep& substep);
+inline void integrate_pose(BodyState& body, const Substep& substep) {
+  body.pose.position += body.velocity * substep.seconds;
+  // One sub-step turns by far less than a full turn, so one conditional correction keeps the
+  // heading in (-pi, pi] without a call to remainder() in the hot loop.
+  double yaw = body.pose.yaw + body.angular_velocity * substep.seconds;
+  if (yaw > std::numbers::pi) yaw -= 2.0 * std::numbers::pi;
+  else if (yaw <= -std::numbers::pi) yaw += 2.0 * std::numbers::pi;
+  body.pose.yaw = yaw;
+}
 
 /// Last part of a sub-step: the servos pull the velocities towards the targets, within their limits.
-void apply_servos(BodyState& body, const MotionTargets& targets, const Substep& substep);
+inline void apply_servos(BodyState& body, const MotionTargets& targets, const Substep& substep) {
+  // The linear servo is a single 2-D force: the clamp applies to the length of the change.
+  Vec2 change = targets.velocity - body.velocity;
+  const double limit = substep.max_velocity_change;
+  const double length_squared = squared_norm(change);
+  if (length_squared > limit * limit) change *= limit / std::sqrt(length_squared);
+  body.velocity += change;
+
+  const double angular_limit = substep.max_angular_velocity_change;
+  const double angular_change = targets.angular_velocity - body.angular_velocity;
+  body.angular_velocity += std::fabs(angular_change) > angular_limit ? std::copysign(angular_limit, angular_change)
+                                                                     : angular_change;
+}
 
 }  // namespace mcswarm

@@ -1,36 +1,51 @@
 #include "mcswarm/robot/rangefinders.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 
 #include "mcswarm/core/assert.hpp"
 
 namespace mcswarm {
 
-RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
-                                std::size_t self) {
-  MCSWARM_ASSERT(self < bodies.size() && bodies.size() <= kMaxBodies, "rangefinder read of a body that is not there");
-  const double range = spec.rangefinder_range;
-  RangeReadings readings;
-  readings.fill(range);
+namespace {
 
+/// How close, m, a robot centre must come to surfaces for a ray to hit them: the sensor origins lie
+/// within the body.
+double reach_of(const PiPuckSpec& spec) { return spec.body_radius + spec.rangefinder_range + kRangefinderReachMargin; }
+
+/// Whether two robots' centres are close enough for a ray of one to hit the other's body.
+bool within_reach(const PiPuckSpec& spec, const BodyState& a, const BodyState& b) {
+  const double robot_reach = reach_of(spec) + spec.body_radius;
+  return squared_norm(b.pose.position - a.pose.position) <= robot_reach * robot_reach;
+}
+
+using UnitDirections = std::array<Vec2, kRangefinderCount>;
+
+/// The mount directions scaled to unit length, in the robot frame.
+UnitDirections unit_directions(const PiPuckSpec& spec) {
+  UnitDirections units;
+  for (std::size_t k = 0; k < kRangefinderCount; ++k) {
+    const Vec2 d = spec.rangefinders[k].direction;
+    units[k] = d * (1.0 / std::sqrt(squared_norm(d)));
+  }
+  return units;
+}
+
+/// The readings of robot `self` that has surfaces (`shapes`) or other robots within reach.
+RangeReadings cast_all(const PiPuckSpec& spec, const UnitDirections& units, const StaticScene& scene,
+                       std::span<const BodyState> bodies, std::size_t self, SmallIndexSet shapes,
+                       SmallIndexSet robots) {
   const Pose pose = bodies[self].pose;
-  const double reach = spec.body_radius + range + kRangefinderReachMargin;
-  const SmallIndexSet shapes = scene.shapes_near(pose.position, reach);
-  SmallIndexSet robots;
-  const double robot_reach = reach + spec.body_radius;
-  for (std::size_t j = 0; j < bodies.size(); ++j)
-    if (j != self && squared_norm(bodies[j].pose.position - pose.position) <= robot_reach * robot_reach)
-      robots.insert(j);
-  if (shapes.empty() && robots.empty()) return readings;
-
   const double c = std::cos(pose.yaw);
   const double s = std::sin(pose.yaw);
+  RangeReadings readings;
   for (std::size_t k = 0; k < kRangefinderCount; ++k) {
-    const RangefinderMount& mount = spec.rangefinders[k];
-    const Vec2 origin = pose.position + rotated(mount.origin, c, s);
-    const Vec2 direction = rotated(mount.direction * (1.0 / std::sqrt(squared_norm(mount.direction))), c, s);
-    double nearest = range;
+    const Vec2 origin = pose.position + rotated(spec.rangefinders[k].origin, c, s);
+    const Vec2 direction = rotated(units[k], c, s);
+    double nearest = spec.rangefinder_range;
     if (const auto hit = scene.cast_ray(origin, direction, nearest, shapes)) nearest = hit->distance;
     for (const std::size_t j : robots)
       if (const auto t = cast_ray(origin, direction, nearest, Circle{bodies[j].pose.position, spec.body_radius}))
@@ -38,6 +53,53 @@ RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene
     readings[k] = nearest;
   }
   return readings;
+}
+
+RangeReadings nothing_in_range(const PiPuckSpec& spec) {
+  RangeReadings readings;
+  readings.fill(spec.rangefinder_range);
+  return readings;
+}
+
+}  // namespace
+
+RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
+                                std::size_t self) {
+  MCSWARM_ASSERT(self < bodies.size() && bodies.size() <= kMaxBodies, "rangefinder read of a body that is not there");
+  SmallIndexSet robots;
+  for (std::size_t j = 0; j < bodies.size(); ++j)
+    if (j != self && within_reach(spec, bodies[self], bodies[j])) robots.insert(j);
+  const SmallIndexSet shapes = scene.shapes_near(bodies[self].pose.position, reach_of(spec));
+  if (shapes.empty() && robots.empty()) return nothing_in_range(spec);
+  return cast_all(spec, unit_directions(spec), scene, bodies, self, shapes, robots);
+}
+
+void read_all_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
+                           std::span<RangeReadings> readings) {
+  MCSWARM_ASSERT(readings.size() == bodies.size() && bodies.size() <= kMaxBodies, "one reading per body");
+  // Each pair once: the squared distance is the same both ways round (a - b is exactly -(b - a)).
+  // Plain words, of which only the used ones are cleared: this runs every tick.
+  std::array<std::uint64_t, kMaxBodies> robots;
+  std::fill_n(robots.begin(), bodies.size(), std::uint64_t{0});
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    for (std::size_t j = i + 1; j < bodies.size(); ++j) {
+      if (within_reach(spec, bodies[i], bodies[j])) {
+        robots[i] |= std::uint64_t{1} << j;
+        robots[j] |= std::uint64_t{1} << i;
+      }
+    }
+  }
+  std::optional<UnitDirections> units;  // 8 square roots and divisions: only if some robot casts
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const SmallIndexSet shapes = scene.shapes_near(bodies[i].pose.position, reach_of(spec));
+    const SmallIndexSet near_robots(robots[i]);
+    if (shapes.empty() && near_robots.empty()) {
+      readings[i] = nothing_in_range(spec);
+      continue;
+    }
+    if (!units) units = unit_directions(spec);
+    readings[i] = cast_all(spec, *units, scene, bodies, i, shapes, near_robots);
+  }
 }
 
 }  // namespace mcswarm

@@ -11,6 +11,8 @@
 // Fast path: a ray can only reach surfaces within body_radius + range of the robot centre (the
 // origins lie inside the body). If no static shape and no other robot comes that close, all eight
 // readings are `rangefinder_range` and nothing is cast; this is the usual case in open space.
+// `read_all_rangefinders` reads every robot at once and gives the same readings; it tests each pair
+// of robots for that closeness once instead of twice, which is most of the cost of the fast path.
 #pragma once
 
 #include <cstddef>
@@ -28,5 +30,10 @@ inline constexpr double kRangefinderReachMargin = 1e-6;
 /// The readings of robot `self` among `bodies` (at most kMaxBodies), in mount order.
 [[nodiscard]] RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene,
                                               std::span<const BodyState> bodies, std::size_t self);
+
+/// The readings of every robot: `readings[i] = read_rangefinders(spec, scene, bodies, i)`. Both spans
+/// have the same length (at most kMaxBodies).
+void read_all_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
+                           std::span<RangeReadings> readings);
 
 }  // namespace mcswarm

@@ -11,8 +11,9 @@
 // (StaticScene::shapes_near) and the other robots that it could reach during this tick. The reach
 // is twice the distance the fastest body (or the fastest possible command) covers in one tick plus
 // 1 mm, which is far more than any body can move, since contacts only ever average or remove
-// velocity. A robot in open space thus costs a few bin look-ups per tick and then only its own
-// free motion.
+// velocity. A robot in open space thus costs one clearance look-up per tick and then only its own
+// free motion; when no contact is possible anywhere (the usual case), each body runs all its
+// sub-steps in one go, which gives the same result since the bodies do not interact.
 //
 // The call does not allocate. It handles at most kMaxBodies bodies.
 #pragma once

@@ -60,6 +60,7 @@ SimulationState::SimulationState(const SimulationSpec& spec)
   outgoing.assign(n, std::nullopt);
   received.assign(n, Reception{});
   positions.assign(n, Vec2{});
+  ranges.assign(n, RangeReadings{});
   explorer_buffers = {explorer_buffer(macs.front(), "position"), explorer_buffer(macs.front(), "coverage")};
   series.reserve(static_cast<std::size_t>(spec.settings.duration.count() / kTicksPerSecond));
 }
@@ -83,19 +84,24 @@ void observe(SimulationState& state) {
   state.series.push_back(state.metrics.sample(state.now, state.controllers, state.macs));
 }
 
-// Phase 6 for one robot: radio reception, rangefinders and pose, then its control step.
-void sense_and_control(const SimulationSpec& spec, SimulationState& state, std::size_t i) {
+// Phase 6 for one robot: radio reception, rangefinders (read for all robots at once before, since
+// no control step moves a body) and pose, then its control step.
+void sense_and_control(SimulationState& state, std::size_t i) {
   MacProtocol& mac = state.macs[i];
   const std::optional<ReceivedMessage> message = mac.receive(state.now, state.received[i]);
   const Perception perception{
       .now = state.now,
       .pose = state.bodies[i].pose,
-      .ranges = read_rangefinders(spec.settings.robot, spec.scene, state.bodies, i),
+      .ranges = state.ranges[i],
       .received = message ? &message->payload : nullptr,
       .criticality = mac.criticality(),
   };
-  const ControlOutput output = state.controllers[i].step(perception);
-  state.wheels[i] = output.wheels;
+  ControlOutput& output = state.control;
+  state.controllers[i].step(perception, output);
+  // Field by field: the step has just stored the two halves separately, and one 16-byte load of
+  // them would wait for both stores to drain instead of forwarding them.
+  state.wheels[i].left = output.wheels.left;
+  state.wheels[i].right = output.wheels.right;
   for (const OutgoingMessage& outgoing : output.messages) {
     mac.queue(state.explorer_buffers[static_cast<std::size_t>(outgoing.buffer)], outgoing.payload, state.now);
   }
@@ -117,9 +123,8 @@ void step(const SimulationSpec& spec, SimulationState& state) {
   advance_bodies(spec.settings.robot, spec.scene, state.bodies, state.wheels);  // 3. motion and contacts
   deliver_frames(state);                                                    // 4. medium
   observe(state);                                                           // 5. observe (pre-control)
-  for (std::size_t i = 0; i < state.controllers.size(); ++i) {             // 6. sense and control
-    sense_and_control(spec, state, i);
-  }
+  read_all_rangefinders(spec.settings.robot, spec.scene, state.bodies, state.ranges);  // 6. sense and control
+  for (std::size_t i = 0; i < state.controllers.size(); ++i) sense_and_control(state, i);
   absorb_map_changes(state);                                                // 7. observe (post-control)
 }
 

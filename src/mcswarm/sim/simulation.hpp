@@ -55,6 +55,8 @@ struct SimulationState {
   std::vector<std::optional<Frame>> outgoing;    ///< scratch: frames offered this tick
   std::vector<Reception> received;               ///< scratch: what each robot received this tick
   std::vector<Vec2> positions;                   ///< scratch: positions after motion
+  std::vector<RangeReadings> ranges;             ///< scratch: rangefinder readings after motion
+  ControlOutput control;                         ///< scratch: the output of the control step running
   std::array<BufferId, 2> explorer_buffers;      ///< MAC buffer of ExplorerBuffer::kPosition, kCoverage
   SwarmMetrics metrics;
   std::vector<SecondSample> series;              ///< one sample per whole simulated second so far

@@ -11,17 +11,17 @@
 namespace mcswarm {
 namespace {
 
-/// `a` turned a quarter turn counter-clockwise: the box's own y axis when `a` is its x axis.
-constexpr Vec2 perpendicular(Vec2 a) { return {-a.y, a.x}; }
+using detail::perpendicular;
+using detail::to_box_frame;
 
-/// A world vector in the box's own frame.
-Vec2 to_box_frame(const StaticShape& box, Vec2 world) {
-  return {dot(world, box.axis), dot(world, perpendicular(box.axis))};
-}
 /// A box-frame vector in the world frame.
 Vec2 from_box_frame(const StaticShape& box, Vec2 local) {
   return box.axis * local.x + perpendicular(box.axis) * local.y;
 }
+
+/// The largest rectangle half size (or query radius) that one bin answers: the bin margin, less 1 nm
+/// so that rounding in centres and extents can never lose a shape on a bin edge.
+constexpr double kSingleBinRadius = StaticScene::kBinMargin - 1e-9;
 
 /// +1 or -1; zero counts as positive so that degenerate cases pick a definite side.
 constexpr double side_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
@@ -32,35 +32,6 @@ Vec2 bounding_half_extent(const StaticShape& shape) {
   const double c = std::fabs(shape.axis.x);
   const double s = std::fabs(shape.axis.y);
   return {c * shape.half_size.x + s * shape.half_size.y, s * shape.half_size.x + c * shape.half_size.y};
-}
-
-std::optional<double> cast_ray_box(Vec2 origin, Vec2 unit_direction, double max_range, const StaticShape& box) {
-  const Vec2 p = to_box_frame(box, origin - box.centre);
-  const Vec2 u = to_box_frame(box, unit_direction);
-  const Vec2 h = box.half_size;
-  if (std::fabs(p.x) <= h.x && std::fabs(p.y) <= h.y) return std::nullopt;  // starts inside or on it
-
-  // Slab test: the ray is inside the box while it is inside both slabs |x| <= hx and |y| <= hy.
-  double enter = -std::numeric_limits<double>::infinity();
-  double leave = std::numeric_limits<double>::infinity();
-  const double ps[2] = {p.x, p.y};
-  const double us[2] = {u.x, u.y};
-  const double hs[2] = {h.x, h.y};
-  for (int axis = 0; axis < 2; ++axis) {
-    if (us[axis] == 0.0) {
-      if (std::fabs(ps[axis]) > hs[axis]) return std::nullopt;  // parallel to the slab, outside it
-      continue;
-    }
-    double t1 = (-hs[axis] - ps[axis]) / us[axis];
-    double t2 = (hs[axis] - ps[axis]) / us[axis];
-    if (t1 > t2) std::swap(t1, t2);
-    enter = std::max(enter, t1);
-    leave = std::min(leave, t2);
-  }
-  // The origin is outside, so the entry point is ahead of it exactly when the ray meets the box at
-  // all ahead of it (enter >= 0).
-  if (enter > leave || enter < 0.0 || enter > max_range) return std::nullopt;
-  return enter;
 }
 
 }  // namespace
@@ -90,6 +61,33 @@ StaticShape StaticShape::from(const Cylinder& cylinder) {
   return shape;
 }
 
+namespace {
+
+/// Where a point lies relative to a box: what the two distance functions below share.
+struct BoxRelative {
+  Vec2 p;             ///< the point in the box's frame, from its centre
+  double qx, qy;      ///< |p| less the half sizes: > 0 beyond the +-x (or +-y) faces
+  [[nodiscard]] bool outside() const { return qx > 0.0 || qy > 0.0; }
+  /// Outside: from the box's point nearest to the point to the point, in the box's frame.
+  [[nodiscard]] Vec2 beyond() const { return {side_of(p.x) * std::max(qx, 0.0), side_of(p.y) * std::max(qy, 0.0)}; }
+};
+
+BoxRelative relative_to(const StaticShape& box, Vec2 point) {
+  const Vec2 p = to_box_frame(box, point - box.centre);
+  return {p, std::fabs(p.x) - box.half_size.x, std::fabs(p.y) - box.half_size.y};
+}
+
+/// surface_distance(shape, point).distance, bit for bit, without working out the normal (a
+/// division and a rotation the proximity queries do not need).
+double signed_distance(const StaticShape& shape, Vec2 point) {
+  if (shape.kind == ShapeKind::kCircle) return std::sqrt(squared_norm(point - shape.centre)) - shape.radius;
+  const BoxRelative r = relative_to(shape, point);
+  if (r.outside()) return std::sqrt(squared_norm(r.beyond()));
+  return r.qx > r.qy ? r.qx : r.qy;
+}
+
+}  // namespace
+
 SurfaceDistance surface_distance(const StaticShape& shape, Vec2 point) {
   if (shape.kind == ShapeKind::kCircle) {
     const Vec2 offset = point - shape.centre;
@@ -97,39 +95,16 @@ SurfaceDistance surface_distance(const StaticShape& shape, Vec2 point) {
     const Vec2 normal = length > 0.0 ? offset * (1.0 / length) : Vec2{1.0, 0.0};
     return {length - shape.radius, normal};
   }
-  const Vec2 p = to_box_frame(shape, point - shape.centre);
-  const double qx = std::fabs(p.x) - shape.half_size.x;  // > 0: beyond the +-x faces
-  const double qy = std::fabs(p.y) - shape.half_size.y;
-  if (qx > 0.0 || qy > 0.0) {
+  const BoxRelative r = relative_to(shape, point);
+  if (r.outside()) {
     // Outside: the closest point is on a face or, in a corner region, the corner itself.
-    const Vec2 beyond{side_of(p.x) * std::max(qx, 0.0), side_of(p.y) * std::max(qy, 0.0)};
+    const Vec2 beyond = r.beyond();
     const double length = std::sqrt(squared_norm(beyond));
     return {length, from_box_frame(shape, beyond * (1.0 / length))};
   }
   // Inside (or on the surface): the nearest face is the one with the larger (less negative) q.
-  if (qx > qy) return {qx, from_box_frame(shape, {side_of(p.x), 0.0})};
-  return {qy, from_box_frame(shape, {0.0, side_of(p.y)})};
-}
-
-std::optional<double> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range, const Circle& circle) {
-  // Points on the ray: m + t d with m = origin - centre; they are on the circle where
-  // t^2 + 2 b t + c = 0 with b = m.d, c = |m|^2 - r^2 (|d| = 1).
-  const Vec2 m = origin - circle.centre;
-  const double c = squared_norm(m) - circle.radius * circle.radius;
-  if (c <= 0.0) return std::nullopt;  // starts inside or on the circle
-  const double b = dot(m, unit_direction);
-  if (b >= 0.0) return std::nullopt;  // outside and not heading towards the centre
-  const double discriminant = b * b - c;
-  if (discriminant < 0.0) return std::nullopt;  // passes by
-  const double t = -b - std::sqrt(discriminant);
-  if (t > max_range) return std::nullopt;
-  return t;
-}
-
-std::optional<double> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range, const StaticShape& shape) {
-  if (shape.kind == ShapeKind::kCircle)
-    return cast_ray(origin, unit_direction, max_range, Circle{shape.centre, shape.radius});
-  return cast_ray_box(origin, unit_direction, max_range, shape);
+  if (r.qx > r.qy) return {r.qx, from_box_frame(shape, {side_of(r.p.x), 0.0})};
+  return {r.qy, from_box_frame(shape, {0.0, side_of(r.p.y)})};
 }
 
 StaticScene::StaticScene(const Arena& arena) {
@@ -140,6 +115,11 @@ StaticScene::StaticScene(const Arena& arena) {
   for (const Box& wall : arena.walls) shapes_.push_back(StaticShape::from(wall));
   for (const Obstacle& obstacle : arena.obstacles)
     shapes_.push_back(std::visit([](const auto& o) { return StaticShape::from(o); }, obstacle));
+  bounds_.reserve(count);
+  for (const StaticShape& shape : shapes_) {
+    const Vec2 e = bounding_half_extent(shape);
+    bounds_.push_back({shape.centre - e, shape.centre + e});
+  }
   if (shapes_.empty()) return;
 
   // The grid covers the union of the shapes' bounding rectangles grown by the margin; every bin
@@ -163,13 +143,39 @@ StaticScene::StaticScene(const Arena& arena) {
       for (std::ptrdiff_t k = span.column_lo; k <= span.column_hi; ++k)
         bins_[static_cast<std::size_t>(r * columns_ + k)].insert(i);
   }
+
+  // Clearance: the signed distance to a surface changes by at most the distance moved, so the
+  // distance from a cell's centre less half its diagonal bounds the distance from every point of
+  // the cell; the slack covers rounding (in the distances and in which cell a point falls). A
+  // shape is only evaluated in the cells within the margin of its bounding rectangle; everywhere
+  // else, including beyond the grid (whose points look up an edge cell), it is farther than the
+  // margin, which is why every clearance is capped just below it.
+  clearance_columns_ = columns_ * kClearanceCellsPerBin;
+  clearance_rows_ = rows_ * kClearanceCellsPerBin;
+  constexpr double kCellSize = kBinSize / kClearanceCellsPerBin;
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * kCellSize;
+  clearance_.assign(static_cast<std::size_t>(clearance_columns_ * clearance_rows_), kSingleBinRadius);
+  for (std::size_t i = 0; i < shapes_.size(); ++i) {
+    const Vec2 lo_corner = bounds_[i].lo - margin;
+    const Vec2 hi_corner = bounds_[i].hi + margin;
+    const std::ptrdiff_t column_lo = cell_index(lo_corner.x, grid_origin_.x, kClearanceCellsPerMetre, clearance_columns_);
+    const std::ptrdiff_t column_hi = cell_index(hi_corner.x, grid_origin_.x, kClearanceCellsPerMetre, clearance_columns_);
+    const std::ptrdiff_t row_lo = cell_index(lo_corner.y, grid_origin_.y, kClearanceCellsPerMetre, clearance_rows_);
+    const std::ptrdiff_t row_hi = cell_index(hi_corner.y, grid_origin_.y, kClearanceCellsPerMetre, clearance_rows_);
+    for (std::ptrdiff_t r = row_lo; r <= row_hi; ++r) {
+      for (std::ptrdiff_t k = column_lo; k <= column_hi; ++k) {
+        const Vec2 centre = grid_origin_ + Vec2{(static_cast<double>(k) + 0.5) * kCellSize,
+                                                (static_cast<double>(r) + 0.5) * kCellSize};
+        const double bound = signed_distance(shapes_[i], centre) - half_diagonal - kBoundsSlack;
+        double& cell = clearance_[static_cast<std::size_t>(r * clearance_columns_ + k)];
+        cell = std::min(cell, bound);
+      }
+    }
+  }
 }
 
 std::ptrdiff_t StaticScene::bin_index(double coordinate, double origin, std::ptrdiff_t count) {
-  // Clamped into the grid first, so truncation is floor (and cheaper); clamping is monotonic, so a
-  // point lying in two rectangles falls in a bin of both spans.
-  return static_cast<std::ptrdiff_t>(
-      std::clamp((coordinate - origin) * (1.0 / kBinSize), 0.0, static_cast<double>(count - 1)));
+  return cell_index(coordinate, origin, 1.0 / kBinSize, count);
 }
 
 StaticScene::BinSpan StaticScene::bin_span(Vec2 lo, Vec2 hi) const {
@@ -182,14 +188,11 @@ SmallIndexSet StaticScene::binned(Vec2 lo, Vec2 hi) const {
   // Bins list the shapes within kBinMargin of them, so the rectangle may shrink by the margin on
   // every side (to its centre at most): a shape overlapping [lo, hi] comes within the margin of
   // the point of the shrunk rectangle nearest to it. Queries of radius up to the margin shrink to a
-  // point, i.e. one bin. The shrink stays 1 nm short of the margin so that rounding in the centre
-  // and the extents can never lose a shape on a bin edge.
-  constexpr double kShrink = kBinMargin - 1e-9;
+  // point, i.e. one bin.
   const Vec2 centre = (lo + hi) * 0.5;
-  const Vec2 shrunk{std::max(0.5 * (hi.x - lo.x) - kShrink, 0.0), std::max(0.5 * (hi.y - lo.y) - kShrink, 0.0)};
-  if (shrunk == Vec2{})
-    return bins_[static_cast<std::size_t>(bin_index(centre.y, grid_origin_.y, rows_) * columns_ +
-                                          bin_index(centre.x, grid_origin_.x, columns_))];
+  const Vec2 shrunk{std::max(0.5 * (hi.x - lo.x) - kSingleBinRadius, 0.0),
+                    std::max(0.5 * (hi.y - lo.y) - kSingleBinRadius, 0.0)};
+  if (shrunk == Vec2{}) return bin_at(centre);
   const BinSpan span = bin_span(centre - shrunk, centre + shrunk);
   SmallIndexSet found;
   for (std::ptrdiff_t r = span.row_lo; r <= span.row_hi; ++r)
@@ -198,37 +201,29 @@ SmallIndexSet StaticScene::binned(Vec2 lo, Vec2 hi) const {
   return found;
 }
 
-SmallIndexSet StaticScene::shapes_near(Vec2 point, double radius) const {
-  MCSWARM_ASSERT(std::isfinite(point.x) && std::isfinite(point.y) && radius >= 0.0 && std::isfinite(radius),
-                 "proximity query needs a finite point and radius");
+SmallIndexSet StaticScene::bin_at(Vec2 point) const {
+  return bins_[static_cast<std::size_t>(bin_index(point.y, grid_origin_.y, rows_) * columns_ +
+                                        bin_index(point.x, grid_origin_.x, columns_))];
+}
+
+SmallIndexSet StaticScene::shapes_near_exact(Vec2 point, double radius) const {
+  MCSWARM_ASSERT(!bins_.empty(), "a scene without shapes has infinite clearance");
+  const Bounds query{point - Vec2{radius, radius}, point + Vec2{radius, radius}};
+  // The robots' queries need only the bin of the point itself (binned() would shrink their square
+  // to its centre, which may round to the other side of a bin edge; either bin lists every shape
+  // within the margin of the point).
+  const SmallIndexSet candidates = radius <= kSingleBinRadius ? bin_at(point) : binned(query.lo, query.hi);
   SmallIndexSet near;
-  for (const std::size_t i : binned(point - Vec2{radius, radius}, point + Vec2{radius, radius}))
-    if (surface_distance(shapes_[i], point).distance <= radius) near.insert(i);
+  for (const std::size_t i : candidates)
+    if (!apart(i, query) && signed_distance(shapes_[i], point) <= radius) near.insert(i);
   return near;
 }
 
 std::optional<RayHit> StaticScene::cast_ray(Vec2 origin, Vec2 unit_direction, double max_range) const {
   MCSWARM_ASSERT(std::isfinite(origin.x) && std::isfinite(origin.y) && max_range >= 0.0 && std::isfinite(max_range),
                  "ray cast needs a finite origin and range");
-  const Vec2 end = origin + unit_direction * max_range;
-  const Vec2 lo{std::min(origin.x, end.x), std::min(origin.y, end.y)};
-  const Vec2 hi{std::max(origin.x, end.x), std::max(origin.y, end.y)};
-  return cast_ray(origin, unit_direction, max_range, binned(lo, hi));
-}
-
-std::optional<RayHit> StaticScene::cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
-                                            SmallIndexSet candidates) const {
-  std::optional<RayHit> first;
-  double limit = max_range;
-  for (const std::size_t i : candidates) {
-    MCSWARM_ASSERT(i < shapes_.size(), "candidate shape index out of range");
-    // Shrinking the limit keeps the nearest hit; on an exact tie the lower index stays.
-    if (const auto t = mcswarm::cast_ray(origin, unit_direction, limit, shapes_[i]); t && (!first || *t < first->distance)) {
-      first = RayHit{*t, i};
-      limit = *t;
-    }
-  }
-  return first;
+  const Bounds ray = ray_bounds(origin, unit_direction, max_range);
+  return cast_ray(origin, unit_direction, max_range, binned(ray.lo, ray.hi));
 }
 
 }  // namespace mcswarm

@@ -19,18 +19,30 @@
 // 0.25 m bins records, as one 64-bit word per bin, which shapes' bounding rectangles come within
 // 0.15 m of the bin. A query of radius up to 0.15 m (all the robots' queries per tick) then reads
 // the one word of the bin its point falls in, and runs the exact test on the candidates only, so a
-// robot in open space costs one word load. Shape indices are stable and documented: the arena's
-// walls first, in order, then its obstacles in generation order.
+// robot in open space costs one word load. Two shortcuts make the common answers cheaper still,
+// and never change one (each only skips exact tests that would come out negative):
+//  * a finer grid of 0.05 m cells holds, per cell, a lower bound on the distance from any point
+//    of the cell to any surface (the `clearance`); a proximity query whose radius is below it is
+//    answered "nothing" with one load, which is most queries of robots away from walls;
+//  * a candidate whose bounding rectangle is out of reach of the query (or of the ray) is dropped
+//    with four comparisons before the exact test; walls are their own bounding rectangles.
+// Shape indices are stable and documented: the arena's walls first, in order, then its obstacles
+// in generation order.
 #pragma once
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
+#include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/geometry.hpp"
 #include "mcswarm/world/arena.hpp"
 
@@ -70,12 +82,73 @@ struct SurfaceDistance {
 [[nodiscard]] SurfaceDistance surface_distance(const StaticShape& shape, Vec2 point);
 
 /// Distance along the ray `origin + t * unit_direction` (t >= 0) to where it first enters `circle`,
-/// if that is at most `max_range`. `unit_direction` must have length 1.
-[[nodiscard]] std::optional<double> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
-                                             const Circle& circle);
-/// The same for a static shape.
-[[nodiscard]] std::optional<double> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
-                                             const StaticShape& shape);
+/// if that is at most `max_range`. `unit_direction` must have length 1. (Inline: the rangefinders
+/// cast every ray at every robot within reach.)
+[[nodiscard]] inline std::optional<double> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
+                                                    const Circle& circle) {
+  // Points on the ray: m + t d with m = origin - centre; they are on the circle where
+  // t^2 + 2 b t + c = 0 with b = m.d, c = |m|^2 - r^2 (|d| = 1).
+  const Vec2 m = origin - circle.centre;
+  const double c = squared_norm(m) - circle.radius * circle.radius;
+  if (c <= 0.0) return std::nullopt;  // starts inside or on the circle
+  const double b = dot(m, unit_direction);
+  if (b >= 0.0) return std::nullopt;  // outside and not heading towards the centre
+  const double discriminant = b * b - c;
+  if (discriminant < 0.0) return std::nullopt;  // passes by
+  const double t = -b - std::sqrt(discriminant);
+  if (t > max_range) return std::nullopt;
+  return t;
+}
+namespace detail {
+
+/// `a` turned a quarter turn counter-clockwise: the box's own y axis when `a` is its x axis.
+constexpr Vec2 perpendicular(Vec2 a) { return {-a.y, a.x}; }
+
+/// A world vector in the box's own frame.
+constexpr Vec2 to_box_frame(const StaticShape& box, Vec2 world) {
+  return {dot(world, box.axis), dot(world, perpendicular(box.axis))};
+}
+
+/// cast_ray for a box.
+inline std::optional<double> cast_ray_box(Vec2 origin, Vec2 unit_direction, double max_range, const StaticShape& box) {
+  const Vec2 p = to_box_frame(box, origin - box.centre);
+  const Vec2 u = to_box_frame(box, unit_direction);
+  const Vec2 h = box.half_size;
+  if (std::fabs(p.x) <= h.x && std::fabs(p.y) <= h.y) return std::nullopt;  // starts inside or on it
+
+  // Slab test: the ray is inside the box while it is inside both slabs |x| <= hx and |y| <= hy.
+  double enter = -std::numeric_limits<double>::infinity();
+  double leave = std::numeric_limits<double>::infinity();
+  const double ps[2] = {p.x, p.y};
+  const double us[2] = {u.x, u.y};
+  const double hs[2] = {h.x, h.y};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (us[axis] == 0.0) {
+      if (std::fabs(ps[axis]) > hs[axis]) return std::nullopt;  // parallel to the slab, outside it
+      continue;
+    }
+    double t1 = (-hs[axis] - ps[axis]) / us[axis];
+    double t2 = (hs[axis] - ps[axis]) / us[axis];
+    if (t1 > t2) std::swap(t1, t2);
+    enter = std::max(enter, t1);
+    leave = std::min(leave, t2);
+  }
+  // The origin is outside, so the entry point is ahead of it exactly when the ray meets the box at
+  // all ahead of it (enter >= 0).
+  if (enter > leave || enter < 0.0 || enter > max_range) return std::nullopt;
+  return enter;
+}
+
+}  // namespace detail
+
+/// The same for a static shape. (Inline, as the circle's: a call boundary here cost more than the
+/// cast, the arguments and the result making round trips through memory.)
+[[nodiscard]] inline std::optional<double> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
+                                                    const StaticShape& shape) {
+  if (shape.kind == ShapeKind::kCircle)
+    return cast_ray(origin, unit_direction, max_range, Circle{shape.centre, shape.radius});
+  return detail::cast_ray_box(origin, unit_direction, max_range, shape);
+}
 
 /// A set of small indices (0..63) in one machine word: candidate shapes of a query, or neighbouring
 /// robots. Iterating visits the members in increasing order.
@@ -146,6 +219,8 @@ class StaticScene {
   /// A bin lists every shape whose bounding rectangle comes within this distance of it, m, so that
   /// a query of this radius (less 1 nm, for rounding) or less needs one bin.
   static constexpr double kBinMargin = 0.15;
+  /// Clearance cells per bin side (a clearance cell is kBinSize / 5 = 0.05 m wide).
+  static constexpr int kClearanceCellsPerBin = 5;
 
   /// Fails (mcswarm::Error) if the arena has more than kMaxShapes shapes or a shape with a
   /// non-positive or non-finite size.
@@ -155,19 +230,86 @@ class StaticScene {
   [[nodiscard]] std::span<const StaticShape> shapes() const { return shapes_; }
 
   /// The shapes whose surface comes within `radius` of `point` (exact, not a bounding test).
-  [[nodiscard]] SmallIndexSet shapes_near(Vec2 point, double radius) const;
+  /// Inline, so that the usual answer (nothing, from the clearance) costs the caller no call.
+  [[nodiscard]] SmallIndexSet shapes_near(Vec2 point, double radius) const {
+    MCSWARM_ASSERT(std::isfinite(point.x) && std::isfinite(point.y) && radius >= 0.0 && std::isfinite(radius),
+                   "proximity query needs a finite point and radius");
+    if (radius < clearance(point)) return {};
+    return shapes_near_exact(point, radius);
+  }
+  /// A lower bound, m, on the distance from `point` (finite) to the surface of every shape, less
+  /// than kBinMargin (or infinite in a scene without shapes); it is not the distance itself. A
+  /// `shapes_near` query of a smaller radius finds nothing, and a `cast_ray` from `point` reaches
+  /// nothing within it.
+  [[nodiscard]] double clearance(Vec2 point) const {
+    const std::ptrdiff_t row = cell_index(point.y, grid_origin_.y, kClearanceCellsPerMetre, clearance_rows_);
+    const std::ptrdiff_t column = cell_index(point.x, grid_origin_.x, kClearanceCellsPerMetre, clearance_columns_);
+    return clearance_[static_cast<std::size_t>(row * clearance_columns_ + column)];
+  }
 
   /// The first shape the ray enters within `max_range`, over the whole scene.
   [[nodiscard]] std::optional<RayHit> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range) const;
   /// The same over `candidates` only (e.g. the result of one `shapes_near` reused for several rays).
+  /// Inline, so that a ray that misses every candidate's bounding rectangle costs the caller no call.
   [[nodiscard]] std::optional<RayHit> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
-                                               SmallIndexSet candidates) const;
+                                               SmallIndexSet candidates) const {
+    std::optional<RayHit> first;
+    double limit = max_range;
+    // A shape whose bounding rectangle is apart from the ray's cannot be hit: no exact cast needed.
+    const Bounds ray = ray_bounds(origin, unit_direction, max_range);
+    for (const std::size_t i : candidates) {
+      MCSWARM_ASSERT(i < shapes_.size(), "candidate shape index out of range");
+      if (apart(i, ray)) continue;
+      // Shrinking the limit keeps the nearest hit; on an exact tie the lower index stays.
+      if (const auto t = mcswarm::cast_ray(origin, unit_direction, limit, shapes_[i]); t && (!first || *t < first->distance)) {
+        first = RayHit{*t, i};
+        limit = *t;
+      }
+    }
+    return first;
+  }
 
  private:
+  static constexpr double kClearanceCellsPerMetre = kClearanceCellsPerBin / kBinSize;
+
   /// Inclusive ranges of bin columns and rows.
   struct BinSpan {
     std::ptrdiff_t column_lo, column_hi, row_lo, row_hi;
   };
+  /// An axis-aligned rectangle, m.
+  struct Bounds {
+    Vec2 lo, hi;
+  };
+  /// How far apart, m, a shape's bounding rectangle and a query's rectangle must be before the
+  /// query skips the exact test. The exact tests round to about 1e-15 m in an arena a few metres
+  /// wide, so a shape this far out of reach can never be found by them.
+  static constexpr double kBoundsSlack = 1e-9;
+
+  /// The bounding rectangle of the ray segment from `origin` to `origin + max_range * unit_direction`.
+  [[nodiscard]] static Bounds ray_bounds(Vec2 origin, Vec2 unit_direction, double max_range) {
+    const Vec2 end = origin + unit_direction * max_range;
+    return {{std::min(origin.x, end.x), std::min(origin.y, end.y)}, {std::max(origin.x, end.x), std::max(origin.y, end.y)}};
+  }
+  /// Whether `query` and the bounding rectangle of shape `i` are more than kBoundsSlack apart, so
+  /// that no exact test can find the shape within `query`.
+  [[nodiscard]] bool apart(std::size_t i, const Bounds& query) const {
+    const Bounds& b = bounds_[i];
+    return query.lo.x > b.hi.x + kBoundsSlack || query.hi.x < b.lo.x - kBoundsSlack ||
+           query.lo.y > b.hi.y + kBoundsSlack || query.hi.y < b.lo.y - kBoundsSlack;
+  }
+  /// The candidates of the one bin containing `point` (clamped to the grid); the grid must not be empty.
+  [[nodiscard]] SmallIndexSet bin_at(Vec2 point) const;
+  /// shapes_near after the clearance test.
+  [[nodiscard]] SmallIndexSet shapes_near_exact(Vec2 point, double radius) const;
+  /// The column (or row) of a coordinate in a grid of cells `1 / cells_per_metre` wide starting at
+  /// `origin`, clamped to the grid's `count` columns (or rows).
+  [[nodiscard]] static std::ptrdiff_t cell_index(double coordinate, double origin, double cells_per_metre,
+                                                 std::ptrdiff_t count) {
+    // Clamped into the grid first, so truncation is floor (and cheaper); clamping is monotonic, so
+    // a point lying in two rectangles falls in a cell of both spans.
+    return static_cast<std::ptrdiff_t>(
+        std::clamp((coordinate - origin) * cells_per_metre, 0.0, static_cast<double>(count - 1)));
+  }
   /// The bin column (or row) of a coordinate, clamped to the grid's `count` columns (or rows).
   [[nodiscard]] static std::ptrdiff_t bin_index(double coordinate, double origin, std::ptrdiff_t count);
   /// The bins overlapping the rectangle [lo, hi], clamped to the grid (the grid must not be empty).
@@ -176,10 +318,16 @@ class StaticScene {
   [[nodiscard]] SmallIndexSet binned(Vec2 lo, Vec2 hi) const;
 
   std::vector<StaticShape> shapes_;
+  std::vector<Bounds> bounds_;  ///< per shape: its bounding rectangle
   Vec2 grid_origin_;          ///< lower-left corner of bin (0, 0), m
   std::ptrdiff_t columns_ = 0;///< bins along x
   std::ptrdiff_t rows_ = 0;   ///< bins along y
   std::vector<SmallIndexSet> bins_;  ///< row-major, rows_ * columns_
+  /// Row-major clearance cells over the bins' area, kClearanceCellsPerBin^2 per bin (see
+  /// clearance()); one infinite cell in a scene without shapes.
+  std::vector<double> clearance_{std::numeric_limits<double>::infinity()};
+  std::ptrdiff_t clearance_columns_ = 1;
+  std::ptrdiff_t clearance_rows_ = 1;
 };
 
 }  // namespace mcswarm
