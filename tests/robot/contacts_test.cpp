@@ -20,8 +20,8 @@ using testing::at_rest;
 using testing::straight;
 using testing::walled_arena;
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kRadius = 0.0362;
+using testing::kPi;
+using testing::kRadius;
 constexpr double kEastFace = 2.995;  // inner face of the east wall
 
 /// Drives `bodies` with fixed commands; `check` runs after every tick.

@@ -20,7 +20,7 @@ namespace {
 using testing::at_rest;
 using testing::straight;
 
-constexpr double kPi = std::numbers::pi;
+using testing::kPi;
 
 /// One robot alone in an empty arena.
 class OneRobot : public ::testing::Test {

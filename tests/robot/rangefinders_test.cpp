@@ -17,7 +17,7 @@ namespace {
 using testing::at_rest;
 using testing::walled_arena;
 
-constexpr double kPi = std::numbers::pi;
+using testing::kPi;
 
 /// Expects `readings` to be 0.1 except at the listed sensors.
 void expect_readings(const RangeReadings& readings, const std::vector<std::pair<std::size_t, double>>& hits) {

@@ -19,8 +19,8 @@ using testing::at_rest;
 using testing::straight;
 using testing::walled_arena;
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kRadius = 0.0362;
+using testing::kPi;
+using testing::kRadius;
 
 TEST(AdvanceBodies, TwoRobotResultsDoNotDependOnTheirOrder) {
   // A shove, off-centre so that normal and friction both act, with the robots in either order.

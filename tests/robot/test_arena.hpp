@@ -2,22 +2,27 @@
 #pragma once
 
 #include <cstddef>
+#include <numbers>
 #include <vector>
 
 #include "mcswarm/robot/motion.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
 #include "mcswarm/robot/swarm_body.hpp"
 #include "mcswarm/world/arena.hpp"
+#include "mcswarm/world/arena_generator.hpp"
 #include "mcswarm/world/raycast.hpp"
 
 namespace mcswarm::testing {
+
+inline constexpr double kPi = std::numbers::pi;
+/// The Pi-Puck's body radius, m.
+inline constexpr double kRadius = PiPuckSpec{}.body_radius;
 
 /// The reference's four walls (section 6): 0.01 m thick, centred on +-3, so the inner faces are
 /// at +-2.995; plus the given obstacles.
 inline Arena walled_arena(std::vector<Obstacle> obstacles = {}) {
   Arena arena;
-  arena.walls = {Box{"wall-n", {0, 3}, {6, 0.01}, 0}, Box{"wall-s", {0, -3}, {6, 0.01}, 0},
-                 Box{"wall-e", {3, 0}, {0.01, 6}, 0}, Box{"wall-w", {-3, 0}, {0.01, 6}, 0}};
+  arena.walls = make_boundary_walls(3.0, 0.01);
   arena.obstacles = std::move(obstacles);
   return arena;
 }

@@ -242,10 +242,6 @@ void read_explorer(TomlReader& reader, ExplorerSettings& explorer, CohesionPolic
   explorer.position_expiry =
       read_ticks(reader, "position_expiry_ticks", explorer.position_expiry, NumberRange::closed(0, 1e12));
   reader.finish();
-  if (explorer.very_stuck_after <= explorer.stuck_after) {
-    fail("{}: explorer.very_stuck_after_ticks ({}) must be larger than explorer.stuck_after_ticks ({})",
-         reader.source(), explorer.very_stuck_after.count(), explorer.stuck_after.count());
-  }
   validate(explorer);
 }
 
