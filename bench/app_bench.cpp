@@ -106,16 +106,16 @@ BENCHMARK(BM_FrontierPathDistance);
 ExplorerController explored_controller() {
   ExplorerController robot(NodeId(0), {{0.0, 0.0}, 0.0}, ExplorerSettings{}, MixedCriticalityCohesion{}, PiPuckSpec{});
   const KnownRobots others = nine_others();
-  std::vector<Payload> news;
+  std::vector<ReceivedMessage> news;
   for (const auto& other : others.entries())
-    news.push_back(encode(PositionMessage{other.id, Tick(1000000), other.current, other.target}));
+    news.push_back({.sender = other.id, .buffer = BufferId(0), .queue_tick = Tick(0),
+                    .payload = encode(PositionMessage{other.id, Tick(1000000), other.current, other.target})});
   for (std::int64_t t = 1; t <= 2000; ++t) {
     Perception p;
     p.now = Tick(t);
     p.pose = {cell_centre(robot.goal()), 0.0};
     if (static_cast<std::size_t>(t) <= news.size()) p.received = &news[static_cast<std::size_t>(t) - 1];
     robot.step(p);
-    robot.clear_map_changes();
   }
   return robot;
 }
@@ -139,7 +139,6 @@ void run_steps(benchmark::State& state, bool dwelling) {
       p.pose = dwelling ? Pose{cell_centre(robot.goal()), 0.2} : Pose{driving_position, 0.2};
       p.criticality = i % 50 == 0 ? Criticality::kHi : Criticality::kLo;
       benchmark::DoNotOptimize(robot.step(p));
-      robot.clear_map_changes();
     }
     decisions += static_cast<std::int64_t>(robot.counters().decisions - decisions_before);
   }

@@ -133,12 +133,9 @@ void BM_ControllerStepAll(benchmark::State& bench) {
   Tick t = s.now;
   for (auto _ : bench) {
     ++t;
-    for (std::size_t i = 0; i < s.controllers.size(); ++i) {
-      run.perceptions[i].now = t;
-      s.controllers[i].step(run.perceptions[i], s.control);
-      s.controllers[i].clear_map_changes();  // as the simulation does every tick
-    }
-    benchmark::DoNotOptimize(s.control);
+    for (Perception& perception : run.perceptions) perception.now = t;
+    s.controller->step(run.perceptions, s.outputs);
+    benchmark::DoNotOptimize(s.outputs.data());
   }
   bench.SetItemsProcessed(bench.iterations() * run.robots());
 }

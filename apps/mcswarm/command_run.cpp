@@ -35,7 +35,9 @@ void write_series_csv(const std::string& path, const std::vector<SecondSample>& 
 
 void take_snapshot(const RunOptions& options, const Simulation& simulation) {
   const auto& state = simulation.state();
-  const auto& map = state.controllers[options.robot].map();
+  const ExplorationMap* robot_map = state.controller->map(NodeId(static_cast<NodeId::rep_type>(options.robot)));
+  if (robot_map == nullptr) fail("--snapshot: the run's controller keeps no map");
+  const ExplorationMap& map = *robot_map;
   if (!options.snapshot_svg.empty()) {
     const std::string title = fmt::format("seed {}  node{}  t = {} s  ({} cells known)", simulation.spec().settings.seed,
                                           options.robot, simulation.now().seconds(), map.known_count());
@@ -46,7 +48,7 @@ void take_snapshot(const RunOptions& options, const Simulation& simulation) {
 
 void print_summary(const ExperimentConfig& config, const Simulation& simulation) {
   const RunSummary summary = summarise(simulation);
-  fmt::print("run: policy {}, k {}, seed {}, {} s simulated\n", policy_name(config.cohesion), link_k(config.link),
+  fmt::print("run: policy {}, k {}, seed {}, {} s simulated\n", cohesion_policy_name(config.cohesion), link_k(config.link),
              config.seed, simulation.now().seconds());
   fmt::print("coverage:");
   for (int second : {95, 300, 600, 1200}) {

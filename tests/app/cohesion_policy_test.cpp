@@ -1,9 +1,11 @@
-// Tests of app/cohesion_policy: the weight of each policy, the mixed-criticality window, the table
-// and name parsing.
+// Tests of app/cohesion_policy: the weight of each policy, the mixed-criticality window, custom
+// policies, the table and name parsing.
 #include "mcswarm/app/cohesion_policy.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
 #include <set>
 #include <string>
 
@@ -12,35 +14,40 @@
 namespace mcswarm {
 namespace {
 
+/// The weight of `policy` for node 0 at tick `now` with its MAC last in HI at `last_hi`.
+std::optional<double> weight_at(const CohesionPolicy& policy, Tick now, std::optional<Tick> last_hi) {
+  return cohesion_weight(policy, CohesionContext{.robot = NodeId(0), .now = now, .last_hi = last_hi});
+}
+
 TEST(CohesionWeight, NoneIsAlwaysOff) {
-  EXPECT_FALSE(cohesion_weight(NoCohesion{}, Tick(10), Tick(10)).has_value());
-  EXPECT_FALSE(cohesion_weight(NoCohesion{}, Tick(10), std::nullopt).has_value());
+  EXPECT_FALSE(weight_at(NoCohesion{}, Tick(10), Tick(10)).has_value());
+  EXPECT_FALSE(weight_at(NoCohesion{}, Tick(10), std::nullopt).has_value());
 }
 
 TEST(CohesionWeight, ConstantAndHalfAreAlwaysOnWithTheirCoefficient) {
-  EXPECT_EQ(cohesion_weight(ConstantCohesion{}, Tick(1), std::nullopt), 8.0);
-  EXPECT_EQ(cohesion_weight(HalfCohesion{}, Tick(1), std::nullopt), 1.0);  // 8 (d/2)^3 = 1 d^3
-  EXPECT_EQ(cohesion_weight(ConstantCohesion{2.5}, Tick(1), Tick(1)), 2.5);
+  EXPECT_EQ(weight_at(ConstantCohesion{}, Tick(1), std::nullopt), 8.0);
+  EXPECT_EQ(weight_at(HalfCohesion{}, Tick(1), std::nullopt), 1.0);  // 8 (d/2)^3 = 1 d^3
+  EXPECT_EQ(weight_at(ConstantCohesion{2.5}, Tick(1), Tick(1)), 2.5);
 }
 
 TEST(CohesionWeight, MixedIsOffBeforeTheFirstHi) {
   // The reference's lastHC starts at 2^31, so t - lastHC is huge: off, however late it is.
-  EXPECT_FALSE(cohesion_weight(MixedCriticalityCohesion{}, Tick(1), std::nullopt).has_value());
-  EXPECT_FALSE(cohesion_weight(MixedCriticalityCohesion{}, Tick(120000), std::nullopt).has_value());
+  EXPECT_FALSE(weight_at(MixedCriticalityCohesion{}, Tick(1), std::nullopt).has_value());
+  EXPECT_FALSE(weight_at(MixedCriticalityCohesion{}, Tick(120000), std::nullopt).has_value());
 }
 
 TEST(CohesionWeight, MixedIsOnWhileTheLastHiIsUnder300TicksOld) {
   const MixedCriticalityCohesion mixed;
-  EXPECT_EQ(cohesion_weight(mixed, Tick(1000), Tick(1000)), 8.0);  // HI in this very tick: 0 < 300
-  EXPECT_EQ(cohesion_weight(mixed, Tick(1299), Tick(1000)), 8.0);  // 299 < 300
-  EXPECT_FALSE(cohesion_weight(mixed, Tick(1300), Tick(1000)).has_value());  // 300 is not < 300
+  EXPECT_EQ(weight_at(mixed, Tick(1000), Tick(1000)), 8.0);  // HI in this very tick: 0 < 300
+  EXPECT_EQ(weight_at(mixed, Tick(1299), Tick(1000)), 8.0);  // 299 < 300
+  EXPECT_FALSE(weight_at(mixed, Tick(1300), Tick(1000)).has_value());  // 300 is not < 300
 }
 
 TEST(CohesionWeight, MixedWindowLaw) {
   const MixedCriticalityCohesion mixed{8.0, Ticks{37}};
   for (std::int64_t last = 1; last < 200; last += 13) {
     for (std::int64_t now = last; now < last + 100; ++now) {
-      const bool on = cohesion_weight(mixed, Tick(now), Tick(last)).has_value();
+      const bool on = weight_at(mixed, Tick(now), Tick(last)).has_value();
       ASSERT_EQ(on, now - last < 37) << "last HI " << last << ", now " << now;
     }
   }
@@ -87,8 +94,55 @@ TEST(ParseCohesionPolicy, UnknownNameListsTheValidOnes) {
 }
 
 TEST(CohesionPolicyInfo, FindsTheRowOfAPolicy) {
-  EXPECT_EQ(cohesion_policy_info(MixedCriticalityCohesion{4.0, Ticks{10}}).name, "mixed");
-  EXPECT_EQ(cohesion_policy_info(NoCohesion{}).alias, "nc");
+  EXPECT_EQ(cohesion_policy_info(MixedCriticalityCohesion{4.0, Ticks{10}})->name, "mixed");
+  EXPECT_EQ(cohesion_policy_info(NoCohesion{})->alias, "nc");
+}
+
+/// A custom policy: cohesion while the robot's MAC has failed more often than `threshold` times
+/// (it records what it was asked, to show that the context arrives as given).
+class FailureCountCohesion final : public CohesionFunction {
+ public:
+  explicit FailureCountCohesion(double coefficient) : coefficient_(coefficient) {}
+  [[nodiscard]] std::string name() const override { return "failure-count"; }
+  [[nodiscard]] std::optional<double> weight(const CohesionContext& context) const override {
+    asked_robot = context.robot;
+    if (context.mac_counters == nullptr || context.mac_counters->retransmissions < 3) return std::nullopt;
+    return coefficient_;
+  }
+  mutable NodeId asked_robot{};
+
+ private:
+  double coefficient_;
+};
+
+TEST(CustomCohesion, IsAskedWithTheContextAndItsAnswerIsUsed) {
+  const auto function = std::make_shared<FailureCountCohesion>(2.0);
+  const CohesionPolicy policy = CustomCohesion{function};
+  MacCounters counters;
+  CohesionContext context{.robot = NodeId(7), .now = Tick(10), .mac_counters = &counters};
+  EXPECT_FALSE(cohesion_weight(policy, context).has_value());
+  EXPECT_EQ(function->asked_robot, NodeId(7));
+  counters.retransmissions = 3;
+  EXPECT_EQ(cohesion_weight(policy, context), 2.0);
+}
+
+TEST(CustomCohesion, ANonFiniteCoefficientIsAnErrorNamingThePolicyAndTheRobot) {
+  const CohesionPolicy policy = CustomCohesion{std::make_shared<FailureCountCohesion>(std::nan(""))};
+  MacCounters counters{.retransmissions = 5};
+  try {
+    (void)cohesion_weight(policy, CohesionContext{.robot = NodeId(3), .now = Tick(42), .mac_counters = &counters});
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'failure-count'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("node3 at tick 42"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CustomCohesion, IsRecordedUnderItsOwnNameAndHasNoTableRow) {
+  const CohesionPolicy policy = CustomCohesion{std::make_shared<FailureCountCohesion>(1.0)};
+  EXPECT_EQ(cohesion_policy_name(policy), "failure-count");
+  EXPECT_EQ(cohesion_policy_info(policy), nullptr);
+  EXPECT_EQ(cohesion_policy_name(HalfCohesion{}), "half");
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ using S = CellStatus;
 
 /// A queued message, decoded.
 struct Sent {
-  ExplorerBuffer buffer;
+  BufferId buffer;
   DecodedMessage message;
 };
 
@@ -33,15 +33,20 @@ std::vector<Sent> sent(const ControlOutput& out) {
 }
 
 void expect_coverage(const Sent& s, CellIndex cell, S status) {
-  EXPECT_EQ(s.buffer, ExplorerBuffer::kCoverage);
+  EXPECT_EQ(s.buffer, ExplorerBuffers{}.coverage);
   ASSERT_TRUE(std::holds_alternative<CoverageMessage>(s.message));
   EXPECT_EQ(std::get<CoverageMessage>(s.message), (CoverageMessage{cell, status}));
 }
 
 void expect_position(const Sent& s, std::int64_t now, CellIndex current, CellIndex target) {
-  EXPECT_EQ(s.buffer, ExplorerBuffer::kPosition);
+  EXPECT_EQ(s.buffer, ExplorerBuffers{}.position);
   ASSERT_TRUE(std::holds_alternative<PositionMessage>(s.message));
   EXPECT_EQ(std::get<PositionMessage>(s.message), (PositionMessage{NodeId(0), Tick(now + 100000), current, target}));
+}
+
+/// A payload as the radio hands it over (from node 9, whose identity the explorer does not use).
+ReceivedMessage radio(const Payload& payload) {
+  return ReceivedMessage{.sender = NodeId(9), .buffer = BufferId(0), .queue_tick = Tick(0), .payload = payload};
 }
 
 Perception at(std::int64_t t, Vec2 position, double yaw = 0.0) {
@@ -82,9 +87,15 @@ TEST_F(Explorer, ADefaultPerceptionSeesNothing) {
 
 TEST_F(Explorer, StartOffTheMapIsAnError) { EXPECT_THROW(make(NoCohesion{}, {3.2, 0.0}), Error); }
 
-TEST_F(Explorer, BuffersArePositionFirst) {
-  EXPECT_EQ(static_cast<int>(ExplorerBuffer::kPosition), 0);
-  EXPECT_EQ(static_cast<int>(ExplorerBuffer::kCoverage), 1);
+TEST_F(Explorer, BuffersArePositionFirstUnlessToldOtherwise) {
+  EXPECT_EQ(ExplorerBuffers{}.position, BufferId(0));
+  EXPECT_EQ(ExplorerBuffers{}.coverage, BufferId(1));
+  ExplorerController robot(NodeId(0), {{0.0, 0.0}, 0.0}, settings, NoCohesion{}, spec,
+                           ExplorerBuffers{.position = BufferId(3), .coverage = BufferId(2)});
+  const auto messages = sent(arrive_first(robot));
+  ASSERT_EQ(messages.size(), 2u);
+  EXPECT_EQ(messages[0].buffer, BufferId(2));  // the Free cell
+  EXPECT_EQ(messages[1].buffer, BufferId(3));  // the new goal
 }
 
 TEST_F(Explorer, ArrivalMarksTheCellFreeAndSendsOneCoverageThenOnePositionMessage) {
@@ -213,8 +224,9 @@ TEST_F(Explorer, ArrivalMarksFreeEvenOverALocalOccupied) {
   p.ranges[0] = 0.01;  // estimate (0.03976, -0.00218): (30, 30), the goal, 3 cm away: no arrival
   robot.step(p);
   ASSERT_EQ(robot.map().status({30, 30}), S::kOccupied);
-  robot.clear_map_changes();
   const auto messages = sent(robot.step(at(4, {0.0, 0.0})));  // arrives, nothing in sight
+  // The change log holds this step's changes only.
+  ASSERT_EQ(robot.map().changes().size(), 1u);
   EXPECT_EQ(robot.map().status({30, 30}), S::kFree);
   ASSERT_FALSE(messages.empty());
   expect_coverage(messages[0], {30, 30}, S::kFree);
@@ -267,12 +279,12 @@ TEST_F(Explorer, ADwellingRobotReplansAndSendsFreeEveryTick) {
   ExplorerController robot = make();
   // Ticks 1..9, away from the goal: hear that (30, 30)'s eight neighbours are Occupied and that
   // (35, 30) is Free (frontiers 34..36 x 29..31).
-  std::vector<Payload> news;
+  std::vector<ReceivedMessage> news;
   for (std::size_t k = 0; k < kCandidateCount; ++k)
-    if (k != kGoalCandidate) news.push_back(encode(CoverageMessage{candidate_cell({30, 30}, k), S::kOccupied}));
-  news.push_back(encode(CoverageMessage{{35, 30}, S::kFree}));
+    if (k != kGoalCandidate) news.push_back(radio(encode(CoverageMessage{candidate_cell({30, 30}, k), S::kOccupied})));
+  news.push_back(radio(encode(CoverageMessage{{35, 30}, S::kFree})));
   std::int64_t t = 1;
-  for (const Payload& payload : news) {
+  for (const ReceivedMessage& payload : news) {
     Perception p = at(t++, {0.5, 0.5});
     p.received = &payload;
     ASSERT_TRUE(robot.step(p).messages.empty());
@@ -293,9 +305,9 @@ TEST_F(Explorer, ADwellingRobotReplansAndSendsFreeEveryTick) {
 
 TEST_F(Explorer, PositionMessagesAreKeptUntilTheyExpire) {
   ExplorerController robot = make();
-  const Payload fresh = encode(PositionMessage{NodeId(4), Tick(5), {10, 10}, {11, 11}});
-  const Payload stale = encode(PositionMessage{NodeId(6), Tick(4), {12, 12}, {13, 13}});
-  const Payload newer = encode(PositionMessage{NodeId(4), Tick(900), {14, 14}, {15, 15}});
+  const ReceivedMessage fresh = radio(encode(PositionMessage{NodeId(4), Tick(5), {10, 10}, {11, 11}}));
+  const ReceivedMessage stale = radio(encode(PositionMessage{NodeId(6), Tick(4), {12, 12}, {13, 13}}));
+  const ReceivedMessage newer = radio(encode(PositionMessage{NodeId(4), Tick(900), {14, 14}, {15, 15}}));
   Perception p = at(5, {0.5, 0.5});
   p.received = &fresh;  // expiry 5 >= now 5: kept
   robot.step(p);
@@ -314,8 +326,8 @@ TEST_F(Explorer, PositionMessagesAreKeptUntilTheyExpire) {
 TEST_F(Explorer, RemoteCoverageNeverOverwritesLocalKnowledge) {
   ExplorerController robot = make();
   arrive_first(robot);  // (30, 30) Free locally
-  const Payload occupied_here = encode(CoverageMessage{{30, 30}, S::kOccupied});
-  const Payload occupied_frontier = encode(CoverageMessage{{31, 31}, S::kOccupied});
+  const ReceivedMessage occupied_here = radio(encode(CoverageMessage{{30, 30}, S::kOccupied}));
+  const ReceivedMessage occupied_frontier = radio(encode(CoverageMessage{{31, 31}, S::kOccupied}));
   Perception p = at(2, {0.03, 0.0});
   p.received = &occupied_here;
   robot.step(p);
@@ -331,14 +343,15 @@ TEST_F(Explorer, AGarbledPayloadIsAnError) {
   garbage.bytes[0] = 42;
   garbage.size = 3;
   Perception p = at(1, {0.5, 0.5});
-  p.received = &garbage;
+  const ReceivedMessage garbled = radio(garbage);
+  p.received = &garbled;
   EXPECT_THROW(robot.step(p), Error);
 }
 
 TEST_F(Explorer, MessagesAreReceivedAfterTheDecisionOfTheSameTick) {
   ExplorerController robot = make();
   // Node 5 announces (31, 30), the cell robot 0 is about to pick; the decision comes first.
-  const Payload news = encode(PositionMessage{NodeId(5), Tick(1000), {32, 30}, {31, 30}});
+  const ReceivedMessage news = radio(encode(PositionMessage{NodeId(5), Tick(1000), {32, 30}, {31, 30}}));
   Perception p = at(1, {0.0, 0.0});
   p.received = &news;
   robot.step(p);

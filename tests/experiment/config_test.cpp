@@ -114,8 +114,7 @@ TEST(Config, OtherModelsTakeOnlyTheirOwnKeys) {
   EXPECT_THAT(error_of(with_text("[radio.link]\nmodel = \"perfect\"\nk = 0.5\n")), HasSubstr("unknown key 'radio.link.k'"));
   const auto config = parse_config(with_text("[radio.link]\nmodel = \"unit-disc\"\nrange = 1.5\n"));
   EXPECT_EQ(config.link.name(), "unit-disc");
-  EXPECT_DOUBLE_EQ(config.link.delivery_probability(1.4), 1.0);
-  EXPECT_DOUBLE_EQ(config.link.delivery_probability(1.6), 0.0);
+  EXPECT_DOUBLE_EQ(std::get<UnitDiscLink>(config.link.alternative()).range, 1.5);
 }
 
 TEST(Config, InvalidTomlIsReportedWithItsPosition) {

@@ -1,11 +1,14 @@
-// Tests of radio/link_model: the paper's PDR curve against the reference table (section 2.2 of the
-// reference behaviour), the laws every model obeys, and validation messages.
+// Tests of radio/link_model and radio/link_channel: the paper's PDR curve against the reference
+// table (section 2.2 of the reference behaviour), the laws every model obeys, the channels made
+// from the settings (distance-only and custom), and validation messages.
 #include "mcswarm/radio/link_model.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <array>
+#include <memory>
+#include <span>
 
 #include "mcswarm/core/error.hpp"
 
@@ -13,6 +16,14 @@ namespace mcswarm {
 namespace {
 
 using ::testing::HasSubstr;
+
+/// The PDR that `model`'s channel gives over `metres` (two nodes on the x axis).
+double channel_pdr(const LinkModel& model, double metres) {
+  const std::array<Vec2, 2> positions{Vec2{0.0, 0.0}, Vec2{metres, 0.0}};
+  std::array<double, 2> pdr{};
+  model.make_channel({.seed = 1, .node_count = 2, .scene = nullptr})->delivery_probabilities(Tick(1), NodeId(0), positions, pdr);
+  return pdr[1];
+}
 
 // Section 2.2's table: PDR(d) = 0.95 / (1 + ((d - 0.5) / F)^2), k = 1/F, printed to 3 decimals,
 // so every entry must agree within 5e-4. Worked examples:
@@ -75,9 +86,9 @@ TEST(LinkModels, LawPdrNeverIncreasesWithDistanceAndStaysInUnitInterval) {
       LinkModel(PaperLinkModel{.pdr_max = 0.99, .d0 = 1.5, .dropoff_factor = 3.0}),  // the reference's code defaults
       LinkModel(PerfectLink{}), LinkModel(UnitDiscLink{}), LinkModel(UnitDiscLink{.range = 0.7, .pdr = 0.6})};
   for (const LinkModel& model : models) {
-    double previous = model.delivery_probability(0.0);
+    double previous = channel_pdr(model, 0.0);
     for (double d = 0.0; d <= 20.0; d += 0.005) {
-      const double pdr = model.delivery_probability(d);
+      const double pdr = channel_pdr(model, d);
       EXPECT_LE(pdr, previous) << model.name() << " at d = " << d;
       EXPECT_GE(pdr, 0.0);
       EXPECT_LE(pdr, 1.0);
@@ -98,10 +109,53 @@ TEST(UnitDiscLink, PdrInsideRangeIncludingTheEdgeAndZeroBeyond) {
   EXPECT_EQ(disc.delivery_probability(1.5000001), 0.0);
 }
 
-TEST(LinkModel, DistanceBetweenPointsIsEuclidean) {
+TEST(LinkChannel, ADistanceModelsChannelUsesTheEuclideanDistanceBothWays) {
   // (0,0) to (3,4) is 5 m: k = 1 gives 0.95 / (1 + 4.5^2) = 0.95 / 21.25 = 0.044706.
   const LinkModel model(PaperLinkModel::with_k(1.0));
-  EXPECT_NEAR(model.delivery_probability(Vec2{0, 0}, Vec2{3, 4}), 0.95 / 21.25, 1e-15);
+  const auto channel = model.make_channel({.seed = 1, .node_count = 3, .scene = nullptr});
+  const std::array<Vec2, 3> positions{Vec2{0, 0}, Vec2{3, 4}, Vec2{0, 0.2}};
+  std::array<double, 3> row{};
+  channel->delivery_probabilities(Tick(7), NodeId(0), positions, row);
+  EXPECT_NEAR(row[1], 0.95 / 21.25, 1e-15);
+  EXPECT_EQ(row[2], 0.95);  // within d0
+  EXPECT_EQ(channel->delivery_probability(Tick(7), NodeId(0), NodeId(1), positions), row[1]);
+  EXPECT_EQ(channel->delivery_probability(Tick(7), NodeId(1), NodeId(0), positions), row[1]);
+}
+
+/// A custom model: PDR 0.5 on even ticks, 0.25 on odd ones, whatever the distance; it only fills
+/// whole rows, so single links go through LinkChannel's default.
+class AlternatingChannel final : public LinkChannel {
+ public:
+  void delivery_probabilities(Tick t, NodeId /*sender*/, std::span<const Vec2> /*positions*/,
+                              std::span<double> pdr) override {
+    for (double& p : pdr) p = t.count() % 2 == 0 ? 0.5 : 0.25;
+  }
+  [[nodiscard]] std::unique_ptr<LinkChannel> clone() const override { return std::make_unique<AlternatingChannel>(*this); }
+};
+
+class AlternatingModel final : public LinkModelFactory {
+ public:
+  [[nodiscard]] std::string describe() const override { return "alternating"; }
+  [[nodiscard]] std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment& environment) const override {
+    made_for = environment.node_count;
+    return std::make_unique<AlternatingChannel>();
+  }
+  mutable std::size_t made_for = 0;
+};
+
+TEST(LinkChannel, ACustomModelMakesTheChannelAndSeesTheTick) {
+  const auto factory = std::make_shared<AlternatingModel>();
+  const LinkModel model(CustomLinkModel{factory});
+  EXPECT_EQ(model.name(), "custom");
+  const auto channel = model.make_channel({.seed = 1, .node_count = 4, .scene = nullptr});
+  EXPECT_EQ(factory->made_for, 4u);
+  const std::array<Vec2, 4> positions{};
+  EXPECT_EQ(channel->delivery_probability(Tick(2), NodeId(0), NodeId(3), positions), 0.5);
+  EXPECT_EQ(channel->clone()->delivery_probability(Tick(3), NodeId(3), NodeId(0), positions), 0.25);
+}
+
+TEST(LinkChannel, ACustomModelWithoutAFactoryIsAnError) {
+  EXPECT_THROW((void)LinkModel(CustomLinkModel{}).make_channel({.seed = 1, .node_count = 2, .scene = nullptr}), Error);
 }
 
 TEST(LinkModel, DefaultIsThePapersModelAndNamesAreStable) {

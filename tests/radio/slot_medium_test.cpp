@@ -64,7 +64,7 @@ TEST(SlotMedium, SilentTickClearsEveryReception) {
 TEST(SlotMedium, EachReceiverIsDrawnAgainstItsKeyedUniform) {
   // Node 0 sends; node r hears it iff counter_uniform(stream_key(seed, kLinkDelivery, t, 0, r)) <
   // PDR(d_r). With k = 1 and 0.5 m spacing, d_r = 0.5 r, e.g. d_3 = 1.5 m: PDR 0.95 / 2 = 0.475.
-  const LinkModel link(PaperLinkModel::with_k(1.0));
+  const PaperLinkModel link = PaperLinkModel::with_k(1.0);
   constexpr std::size_t kNodes = 8;
   SlotMedium medium(link, kSeed, kNodes);
   const std::vector<Vec2> positions = line(kNodes, 0.5);
@@ -75,7 +75,7 @@ TEST(SlotMedium, EachReceiverIsDrawnAgainstItsKeyedUniform) {
     medium.deliver(Tick(t), out, positions, in);
     for (std::size_t r = 1; r < kNodes; ++r) {
       const double u = counter_uniform(stream_key(kSeed, StreamKind::kLinkDelivery, static_cast<std::uint64_t>(t), 0, r));
-      EXPECT_EQ(in[r].frame.has_value(), u < link.delivery_probability(positions[0], positions[r])) << t << " " << r;
+      EXPECT_EQ(in[r].frame.has_value(), u < link.delivery_probability(0.5 * static_cast<double>(r))) << t << " " << r;
     }
   }
 }
@@ -163,7 +163,7 @@ TEST(SlotMedium, ClearChannelAssessmentDoesNotHearHiddenSendersOrHigherIds) {
 TEST(SlotMedium, DeliveredFractionMatchesThePdr) {
   // Node 0 to node 1 at 2 m with k = 1/2: PDR = 0.95 / (1 + 0.75^2) = 0.608. Over n = 40000 ticks
   // the fraction has standard error sqrt(p (1 - p) / n) = 0.0024; allow 4 of them.
-  const LinkModel link(PaperLinkModel::with_k(0.5));
+  const PaperLinkModel link = PaperLinkModel::with_k(0.5);
   SlotMedium medium(link, kSeed, 2);
   const std::vector<Vec2> positions = line(2, 2.0);
   const double p = link.delivery_probability(2.0);

@@ -1,5 +1,6 @@
 #include "mcswarm/app/cohesion_policy.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "mcswarm/core/error.hpp"
@@ -13,21 +14,28 @@ static_assert([] {
   return true;
 }(), "kCohesionPolicies must list the policies in the order of the CohesionPolicy alternatives");
 
-std::optional<double> cohesion_weight(const CohesionPolicy& policy, Tick now, std::optional<Tick> last_hi) {
+std::optional<double> cohesion_weight(const CohesionPolicy& policy, const CohesionContext& context) {
   struct Weight {
-    Tick now;
-    std::optional<Tick> last_hi;
+    const CohesionContext& context;
     std::optional<double> operator()(const NoCohesion&) const { return std::nullopt; }
     std::optional<double> operator()(const ConstantCohesion& p) const { return p.coefficient; }
     std::optional<double> operator()(const HalfCohesion& p) const { return p.coefficient; }
     // The reference keeps lastHC as an unsigned tick that starts at 2^31, so that (t - lastHC) is
     // huge until the first HI; "no HI yet" is that case, stated directly.
     std::optional<double> operator()(const MixedCriticalityCohesion& p) const {
-      if (last_hi && now - *last_hi < p.window) return p.coefficient;
+      if (context.last_hi && context.now - *context.last_hi < p.window) return p.coefficient;
       return std::nullopt;
     }
+    std::optional<double> operator()(const CustomCohesion& p) const {
+      const std::optional<double> weight = p.function->weight(context);
+      if (weight && !std::isfinite(*weight)) {
+        fail("cohesion policy '{}' returned the coefficient {} for node{} at tick {}: it must be finite (or none)",
+             p.function->name(), *weight, context.robot.value(), context.now.count());
+      }
+      return weight;
+    }
   };
-  return std::visit(Weight{now, last_hi}, policy);
+  return std::visit(Weight{context}, policy);
 }
 
 CohesionPolicy parse_cohesion_policy(std::string_view name) {
@@ -40,8 +48,14 @@ CohesionPolicy parse_cohesion_policy(std::string_view name) {
   fail("unknown cohesion policy \"{}\"; valid names: {}", name, valid);
 }
 
-const CohesionPolicyInfo& cohesion_policy_info(const CohesionPolicy& policy) {
-  return kCohesionPolicies[policy.index()];
+const CohesionPolicyInfo* cohesion_policy_info(const CohesionPolicy& policy) {
+  if (policy.index() >= kCohesionPolicies.size()) return nullptr;
+  return &kCohesionPolicies[policy.index()];
+}
+
+std::string cohesion_policy_name(const CohesionPolicy& policy) {
+  if (const auto* custom = std::get_if<CustomCohesion>(&policy)) return custom->function->name();
+  return std::string(cohesion_policy_info(policy)->name);
 }
 
 }  // namespace mcswarm

@@ -10,19 +10,54 @@
 //   half     (hc)  always, d^3, which is 8 (d/2)^3: the paper's "half the centroid distance"
 //   mixed    (mc)  8 d^3 while the node's MAC has been in HI at some tick of the last 300 ticks
 //
-// The set is closed, so a policy is a std::variant of small parameter structs and `cohesion_weight`
-// is the one place that interprets them. To add a policy: add a struct, an alternative, a branch in
-// `cohesion_weight` and a row in `kCohesionPolicies` (which `mcswarm list` prints).
+// A policy is asked at every decision (15 000 to 30 000 times in a 1200 s run of 10 robots), with a
+// CohesionContext: the robot, the tick, its MAC's criticality and counters, the last tick it saw its
+// MAC in HI, its pose and what it knows of the other robots. The built-in policies are a std::variant
+// of small parameter structs, and `cohesion_weight` is the one place that interprets them. A
+// researcher's own policy (C++ or Python) is a CohesionFunction given as `CustomCohesion`; it cannot
+// be chosen by name from a config file, only by code. To add a built-in policy: a struct, an
+// alternative, a branch in `cohesion_weight`, a row in `kCohesionPolicies` and its keys in the
+// config's key table.
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <variant>
 
+#include "mcswarm/core/geometry.hpp"
+#include "mcswarm/core/ids.hpp"
 #include "mcswarm/core/tick.hpp"
+#include "mcswarm/radio/criticality.hpp"
+#include "mcswarm/radio/mac_counters.hpp"
 
 namespace mcswarm {
+
+class KnownRobots;
+
+/// What a policy is told at a decision.
+struct CohesionContext {
+  NodeId robot{};
+  Tick now{};
+  Criticality criticality = Criticality::kLo;  ///< the robot's MAC, after this tick's act
+  std::optional<Tick> last_hi{};               ///< the last tick the robot saw its MAC in HI (none yet: never)
+  const MacCounters* mac_counters = nullptr;   ///< the MAC's counters; null only in unit tests without a MAC
+  Pose pose{};                                 ///< the robot's pose now
+  const KnownRobots* known = nullptr;          ///< what the robot knows of the others (never null in a run)
+};
+
+/// A cohesion policy written outside the library. One instance serves every robot of a run (the
+/// context says which robot asks) and is shared by copies of a simulation.
+class CohesionFunction {
+ public:
+  virtual ~CohesionFunction() = default;
+  /// The name runs are recorded under, e.g. "failure-rate".
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// The coefficient in points per m^3, or nothing when the term is off.
+  [[nodiscard]] virtual std::optional<double> weight(const CohesionContext& context) const = 0;
+};
 
 struct NoCohesion {};
 struct ConstantCohesion {
@@ -36,12 +71,16 @@ struct MixedCriticalityCohesion {
   Ticks window{300};         ///< active while the last HI tick is less than this old
 };
 
-using CohesionPolicy = std::variant<NoCohesion, ConstantCohesion, HalfCohesion, MixedCriticalityCohesion>;
+struct CustomCohesion {
+  std::shared_ptr<const CohesionFunction> function;
+};
 
-/// The cohesion coefficient (points per m^3) to use at tick `now`, or nothing when the term is off.
-/// `last_hi` is the most recent tick at which the node's MAC was in HI (none yet: never). "Off"
-/// leaves the term out entirely, which matters while the centroid is undefined (NaN).
-std::optional<double> cohesion_weight(const CohesionPolicy& policy, Tick now, std::optional<Tick> last_hi);
+using CohesionPolicy = std::variant<NoCohesion, ConstantCohesion, HalfCohesion, MixedCriticalityCohesion, CustomCohesion>;
+
+/// The cohesion coefficient (points per m^3) to use in `context`, or nothing when the term is off.
+/// "Off" leaves the term out entirely, which matters while the centroid is undefined (NaN). A custom
+/// function's answer is checked: a coefficient that is not finite is an Error naming the policy.
+std::optional<double> cohesion_weight(const CohesionPolicy& policy, const CohesionContext& context);
 
 /// One row of the table of policies.
 struct CohesionPolicyInfo {
@@ -65,7 +104,10 @@ inline constexpr std::array<CohesionPolicyInfo, 4> kCohesionPolicies{{
 /// The policy called `name` (or its alias), with default parameters. Fails listing the valid names.
 CohesionPolicy parse_cohesion_policy(std::string_view name);
 
-/// The table row of a policy's kind.
-const CohesionPolicyInfo& cohesion_policy_info(const CohesionPolicy& policy);
+/// The table row of a built-in policy's kind; nullptr for a custom policy.
+const CohesionPolicyInfo* cohesion_policy_info(const CohesionPolicy& policy);
+
+/// The name runs are recorded under: the table's name, or the custom function's.
+std::string cohesion_policy_name(const CohesionPolicy& policy);
 
 }  // namespace mcswarm

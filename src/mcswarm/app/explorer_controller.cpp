@@ -10,17 +10,13 @@
 
 namespace mcswarm {
 
-void OutgoingMessages::push(ExplorerBuffer buffer, const Payload& payload) {
-  MCSWARM_ASSERT(count_ < kCapacity, "more messages in one control step than the explorer can queue");
-  items_[count_++] = {buffer, payload};
-}
-
 ExplorerController::ExplorerController(NodeId self, Pose initial_pose, const ExplorerSettings& settings,
-                                       const CohesionPolicy& cohesion, const PiPuckSpec& spec)
+                                       const CohesionPolicy& cohesion, const PiPuckSpec& spec, ExplorerBuffers buffers)
     : self_(self),
       settings_(settings),
       cohesion_(cohesion),
       spec_(spec),
+      buffers_(buffers),
       goal_(cell_of(initial_pose.position)),
       prev_(goal_) {
   validate(settings_);
@@ -32,6 +28,7 @@ ExplorerController::ExplorerController(NodeId self, Pose initial_pose, const Exp
 
 void ExplorerController::step(const Perception& in, ControlOutput& out) {
   out.messages.clear();
+  map_.clear_changes();
   const Tick now = in.now;
   const auto stuck_limit = static_cast<int>(settings_.stuck_after.count());
   const auto very_stuck_limit = static_cast<int>(settings_.very_stuck_after.count());
@@ -52,7 +49,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   if (stuck_ == very_stuck_limit) {
     ++counters_.very_stuck_events;
     bad_cells_.set(goal_.linear());
-    choose_new_goal(in.pose, now);
+    choose_new_goal(in);
     queue_position(out, now, cur);
     stuck_ = stuck_limit + 1;  // step 4 stays quiet; step 3 fires again after another wait
   }
@@ -67,7 +64,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
     if (goal_ != prev_ && !bad_cells_[prev_.linear()])
       goal_ = prev_;
     else
-      choose_new_goal(in.pose, now);
+      choose_new_goal(in);
     queue_position(out, now, cur);
   }
 
@@ -81,7 +78,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
       map_.set(cur, CellStatus::kFree);
       queue_coverage(out, cur, CellStatus::kFree);
     }
-    choose_new_goal(in.pose, now);
+    choose_new_goal(in);
     prev_ = cur;
     if (goal_ != cur) queue_position(out, now, cur);
   } else {
@@ -89,7 +86,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   }
 
   // 6. What the others said.
-  if (in.received != nullptr) receive(*in.received, now);
+  if (in.received != nullptr) receive(in.received->payload, now);
 
   // 7. Drive.
   // Both copies from the local: reading wheels_ back right after its two halves were stored would
@@ -124,10 +121,16 @@ void ExplorerController::mark_occupied_from_ranges(const Perception& in, CellInd
   }
 }
 
-void ExplorerController::choose_new_goal(const Pose& pose, Tick now) {
-  const std::optional<double> cohesion = cohesion_weight(cohesion_, now, last_hi_);
+void ExplorerController::choose_new_goal(const Perception& in) {
+  const std::optional<double> cohesion = cohesion_weight(cohesion_, {.robot = self_,
+                                                                     .now = in.now,
+                                                                     .criticality = in.criticality,
+                                                                     .last_hi = last_hi_,
+                                                                     .mac_counters = in.mac_counters,
+                                                                     .pose = in.pose,
+                                                                     .known = &known_});
   const TargetChoice& choice = last_choice_.emplace(
-      choose_target({map_, goal_, prev_, bad_cells_, known_, pose, goal_stuck_, cohesion, settings_}));
+      choose_target({map_, goal_, prev_, bad_cells_, known_, in.pose, goal_stuck_, cohesion, settings_}));
   ++counters_.decisions;
   goal_stuck_ = choice.index == kGoalCandidate ? goal_stuck_ + 1 : 0;
   // In the degenerate cases (target_selection.hpp) the winner can be off the grid, where the
@@ -179,11 +182,11 @@ WheelCommand ExplorerController::steer(const Pose& pose) const {
 }
 
 void ExplorerController::queue_position(ControlOutput& out, Tick now, CellIndex cur) const {
-  out.messages.push(ExplorerBuffer::kPosition, encode(PositionMessage{self_, now + settings_.position_expiry, cur, goal_}));
+  out.messages.push(buffers_.position, encode(PositionMessage{self_, now + settings_.position_expiry, cur, goal_}));
 }
 
-void ExplorerController::queue_coverage(ControlOutput& out, CellIndex cell, CellStatus status) {
-  out.messages.push(ExplorerBuffer::kCoverage, encode(CoverageMessage{cell, status}));
+void ExplorerController::queue_coverage(ControlOutput& out, CellIndex cell, CellStatus status) const {
+  out.messages.push(buffers_.coverage, encode(CoverageMessage{cell, status}));
 }
 
 }  // namespace mcswarm

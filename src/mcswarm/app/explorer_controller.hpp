@@ -7,13 +7,15 @@
 // ticks the goal is blacklisted. This is the reference's `dfrontier` controller (reference
 // behaviour, sections 4.3-4.8), step for step.
 //
-// The controller sees nothing but its Perception: the tick, the true pose, the eight rangefinder
-// readings, at most one received payload and the MAC's current criticality. It returns the wheel
-// command and the messages to queue, tagged with the MAC buffer they go to; it never touches the
-// world, the radio or another robot. Everything it holds is fixed-size, so a step never allocates
-// (the map's change log excepted, if its owner never drains it).
+// The controller sees nothing but its Perception (app/controller.hpp): the tick, the true pose, the
+// eight rangefinder readings, at most one received message and the MAC's current criticality and
+// counters. It returns the wheel command and the messages to queue, tagged with the MAC buffer they
+// go to; it never touches the world, the radio or another robot. Everything it holds is fixed-size,
+// so a step never allocates. ExplorerSwarm (explorer_swarm.hpp) runs one per robot as the swarm's
+// controller.
 //
-// One control step, in the reference's order (`step`):
+// One control step, in the reference's order (`step`), after clearing the map's change log (so that
+// afterwards it holds this step's changes):
 //   1. remember the tick if the MAC is in HI (for the mixed-criticality cohesion policy);
 //   2. each reading below 0.09 m: estimate the hit point (without the sensor's offset from the body
 //      centre, as the reference does), mark its cell Occupied (and broadcast it) unless it already
@@ -36,6 +38,7 @@
 #include <span>
 
 #include "mcswarm/app/cohesion_policy.hpp"
+#include "mcswarm/app/controller.hpp"
 #include "mcswarm/app/exploration_map.hpp"
 #include "mcswarm/app/explorer_settings.hpp"
 #include "mcswarm/app/messages.hpp"
@@ -49,50 +52,12 @@
 
 namespace mcswarm {
 
-/// Rangefinder readings with nothing in range (the Pi-Puck's 0.1 m); the Perception default.
-inline constexpr RangeReadings kNothingInRange{0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
-
-/// What the controller is given each tick.
-struct Perception {
-  Tick now;
-  Pose pose;
-  RangeReadings ranges = kNothingInRange;
-  const Payload* received = nullptr;  ///< the payload delivered this tick, nullptr if none
-  Criticality criticality = Criticality::kLo;
-};
-
-/// The MAC buffers the explorer uses, in priority order (the index is the buffer's position in the
-/// protocol's buffer list: position first, both HI, see radio settings).
-enum class ExplorerBuffer : std::uint8_t { kPosition = 0, kCoverage = 1 };
-
-struct OutgoingMessage {
-  ExplorerBuffer buffer = ExplorerBuffer::kCoverage;
-  Payload payload;
-};
-
-/// The messages of one step, in the order they were queued. Fixed capacity: a step queues at most
-/// 8 rangefinder cells + 2 for a stuck event + 2 for an arrival.
-class OutgoingMessages {
- public:
-  static constexpr std::size_t kCapacity = kRangefinderCount + 4;
-
-  void push(ExplorerBuffer buffer, const Payload& payload);
-  /// Drops every message (the slots are kept, not cleared).
-  void clear() { count_ = 0; }
-  [[nodiscard]] std::span<const OutgoingMessage> items() const { return {items_.data(), count_}; }
-  [[nodiscard]] std::size_t size() const { return count_; }
-  [[nodiscard]] bool empty() const { return count_ == 0; }
-  [[nodiscard]] const OutgoingMessage* begin() const { return items_.data(); }
-  [[nodiscard]] const OutgoingMessage* end() const { return items_.data() + count_; }
-
- private:
-  std::array<OutgoingMessage, kCapacity> items_{};
-  std::size_t count_ = 0;
-};
-
-struct ControlOutput {
-  WheelCommand wheels;
-  OutgoingMessages messages;
+/// The MAC buffers the explorer queues into (the protocol's buffers called "position" and
+/// "coverage"; the defaults are their positions in the paper's buffer list).
+struct ExplorerBuffers {
+  BufferId position{0};
+  BufferId coverage{1};
+  friend bool operator==(const ExplorerBuffers&, const ExplorerBuffers&) = default;
 };
 
 /// Event counts for diagnostics (the reference logs these as text lines).
@@ -107,11 +72,10 @@ class ExplorerController {
  public:
   /// Starts with goal = previous cell = the cell of `initial_pose`, which must be on the grid.
   ExplorerController(NodeId self, Pose initial_pose, const ExplorerSettings& settings, const CohesionPolicy& cohesion,
-                     const PiPuckSpec& spec);
+                     const PiPuckSpec& spec, ExplorerBuffers buffers = {});
 
   /// One control step (see the header comment for its seven parts), written into `out`, whose
-  /// earlier messages are dropped. The simulation reuses one output for all steps, which spares
-  /// clearing its 12 message slots (240 bytes) per robot per tick.
+  /// earlier messages are dropped.
   void step(const Perception& perception, ControlOutput& out);
   /// The same into a fresh output.
   ControlOutput step(const Perception& perception) {
@@ -121,9 +85,8 @@ class ExplorerController {
   }
 
   [[nodiscard]] NodeId id() const { return self_; }
+  /// The map; its change log holds the changes of the latest step.
   [[nodiscard]] const ExplorationMap& map() const { return map_; }
-  /// Empties the map's change log (the simulation drains it every tick).
-  void clear_map_changes() { map_.clear_changes(); }
   [[nodiscard]] CellIndex goal() const { return goal_; }
   [[nodiscard]] CellIndex prev() const { return prev_; }
   /// Ticks since the last arrival, with the jumps of the stuck logic (250 on a hit in the goal,
@@ -142,18 +105,19 @@ class ExplorerController {
 
  private:
   void mark_occupied_from_ranges(const Perception& perception, CellIndex cur, bool& clear, ControlOutput& out);
-  /// Re-plans around the goal (target_selection.hpp) with the cohesion policy's weight at `now`,
-  /// and updates goal and goal_stuck.
-  void choose_new_goal(const Pose& pose, Tick now);
+  /// Re-plans around the goal (target_selection.hpp) with the cohesion policy's weight for this
+  /// perception, and updates goal and goal_stuck.
+  void choose_new_goal(const Perception& perception);
   void receive(const Payload& payload, Tick now);
   [[nodiscard]] WheelCommand steer(const Pose& pose) const;
   void queue_position(ControlOutput& out, Tick now, CellIndex cur) const;
-  static void queue_coverage(ControlOutput& out, CellIndex cell, CellStatus status);
+  void queue_coverage(ControlOutput& out, CellIndex cell, CellStatus status) const;
 
   NodeId self_;
   ExplorerSettings settings_;
   CohesionPolicy cohesion_;
   PiPuckSpec spec_;
+  ExplorerBuffers buffers_;
 
   ExplorationMap map_;
   CellIndex goal_;

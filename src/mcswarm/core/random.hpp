@@ -34,17 +34,27 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-/// A key for (seed, kind, a, b, c). Each part is folded in with a full mix, so keys that differ in
-/// any part are unrelated.
-constexpr std::uint64_t stream_key(std::uint64_t seed, StreamKind kind, std::uint64_t a = 0, std::uint64_t b = 0,
-                                   std::uint64_t c = 0) {
+/// The part of `stream_key(seed, kind, a, b, c)` that does not depend on c, for loops over c (the
+/// slot medium draws one key per receiver c for the same tick a and sender b).
+constexpr std::uint64_t stream_key_prefix(std::uint64_t seed, StreamKind kind, std::uint64_t a = 0,
+                                          std::uint64_t b = 0) {
   constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
   std::uint64_t h = mix64(seed + kGolden);
   h = mix64(h ^ (static_cast<std::uint64_t>(kind) * kGolden));
   h = mix64(h ^ (a + 1) * kGolden);
-  h = mix64(h ^ (b + 1) * 0xc2b2ae3d27d4eb4fULL);
-  h = mix64(h ^ (c + 1) * 0x165667b19e3779f9ULL);
-  return h;
+  return mix64(h ^ (b + 1) * 0xc2b2ae3d27d4eb4fULL);
+}
+
+/// `stream_key(seed, kind, a, b, c)` from `stream_key_prefix(seed, kind, a, b)`.
+constexpr std::uint64_t stream_key_from_prefix(std::uint64_t prefix, std::uint64_t c = 0) {
+  return mix64(prefix ^ (c + 1) * 0x165667b19e3779f9ULL);
+}
+
+/// A key for (seed, kind, a, b, c). Each part is folded in with a full mix, so keys that differ in
+/// any part are unrelated.
+constexpr std::uint64_t stream_key(std::uint64_t seed, StreamKind kind, std::uint64_t a = 0, std::uint64_t b = 0,
+                                   std::uint64_t c = 0) {
+  return stream_key_from_prefix(stream_key_prefix(seed, kind, a, b), c);
 }
 
 /// The top 53 bits as a double in [0, 1), exactly representable, uniformly spaced by 2^-53.

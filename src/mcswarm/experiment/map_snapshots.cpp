@@ -24,8 +24,8 @@ Arena write_map_snapshots(const ExperimentConfig& config, const std::filesystem:
     Simulation simulation(run);
     if (settings.robot >= simulation.spec().robot_count()) fail("map snapshot: there is no robot {}", settings.robot);
     simulation.run();
-    const std::string name(policy_name(policy));
-    const ExplorationMap& map = simulation.state().controllers[settings.robot].map();
+    const std::string name = cohesion_policy_name(policy);
+    const ExplorationMap& map = *simulation.state().controller->map(NodeId(static_cast<NodeId::rep_type>(settings.robot)));
     write_map_csv(dir / fmt::format("map_{}.csv", name), map);
     const std::string title = fmt::format("{} cohesion, perfect network, node{} after {} s", name, settings.robot,
                                           simulation.now().seconds());

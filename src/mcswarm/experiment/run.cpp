@@ -23,11 +23,9 @@ std::optional<double> coverage_at(const std::vector<SecondSample>& series, int s
   return series[static_cast<std::size_t>(second) - 1].coverage;
 }
 
-std::string_view policy_name(const CohesionPolicy& policy) { return cohesion_policy_info(policy).name; }
-
 RunRecord make_run_record(const ExperimentConfig& config, const Simulation& simulation) {
   RunRecord record;
-  record.policy = std::string(policy_name(config.cohesion));
+  record.policy = cohesion_policy_name(config.cohesion);
   record.k = link_k(config.link);
   record.seed = config.seed;
   record.series = simulation.series();

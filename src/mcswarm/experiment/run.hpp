@@ -29,9 +29,6 @@ RunSummary summarise(const Simulation& simulation);
 /// The coverage sample at `second`, if the run lasted that long.
 std::optional<double> coverage_at(const std::vector<SecondSample>& series, int second);
 
-/// The cohesion policy's name ("none", "constant", "half", "mixed").
-std::string_view policy_name(const CohesionPolicy& policy);
-
 /// A RunRecord (policy, k, seed, series) for a finished simulation of `config`.
 RunRecord make_run_record(const ExperimentConfig& config, const Simulation& simulation);
 

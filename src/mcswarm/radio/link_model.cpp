@@ -1,6 +1,7 @@
 #include "mcswarm/radio/link_model.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "mcswarm/core/error.hpp"
 
@@ -19,6 +20,24 @@ void PaperLinkModel::validate(std::string_view key_path) const {
   if (!(std::isfinite(dropoff_factor) && dropoff_factor > 0.0)) {
     fail("{}.dropoff_factor must be a finite distance > 0 m (F = 1/k), not {}", key_path, dropoff_factor);
   }
+}
+
+void CustomLinkModel::validate(std::string_view key_path) const {
+  if (factory == nullptr) fail("{}: a custom link model needs a factory of channels", key_path);
+}
+
+std::unique_ptr<LinkChannel> LinkModel::make_channel(const LinkEnvironment& environment) const {
+  validate();
+  return std::visit(
+      [&](const auto& model) -> std::unique_ptr<LinkChannel> {
+        using Model = std::remove_cvref_t<decltype(model)>;
+        if constexpr (DistanceLinkModel<Model>) {
+          return std::make_unique<DistanceChannel<Model>>(model);
+        } else {
+          return model.make_channel(environment);
+        }
+      },
+      model_);
 }
 
 void UnitDiscLink::validate(std::string_view key_path) const {

@@ -1,8 +1,8 @@
-// Link (propagation) models: the probability that a frame from one node reaches another.
+// Link (propagation) models: the settings of the model that decides whether a frame reaches a node.
 //
-// The slot medium asks one question of a link model: for a sender-receiver distance d (metres),
-// what is the packet delivery rate (PDR)? Each receiver is then drawn independently against it.
-// Nothing here knows about obstacles, interference or fading: the reference models none of them.
+// A link model here is its fixed description (a settings struct, read from the config); during a run
+// the slot medium asks a LinkChannel made from it (link_channel.hpp) for the delivery probability
+// (PDR) from each sender to every node, and draws each receiver independently against it.
 //
 //  * `PaperLinkModel` (the paper's, section 2.2 of the reference behaviour):
 //
@@ -17,19 +17,24 @@
 //  * `PerfectLink`: every frame arrives (PDR 1 at any distance), to test protocols and controllers
 //    without losses.
 //  * `UnitDiscLink`: PDR `pdr` up to `range`, 0 beyond, the classic connectivity-only model.
+//  * `CustomLinkModel`: a model written outside the library (C++ or Python), given as a factory of
+//    channels. It cannot be chosen from a config file, only by code.
 //
-// `LinkModel` is the closed set of these as a std::variant: a new model is a new struct with
-// `delivery_probability(double) const` and `validate(key_path) const`, one more alternative here,
-// and one more row in the `mcswarm list` table.
+// `LinkModel` is the set of these as a std::variant. A new built-in model is a settings struct with
+// `validate(key_path) const` and either `double delivery_probability(double metres) const` (a
+// distance-only model: the channel comes for free) or
+// `std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment&) const`; one more alternative
+// here; and its keys in the config's key table.
 #pragma once
 
-#include <cmath>
+#include <memory>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 #include <variant>
 
-#include "mcswarm/core/geometry.hpp"
+#include "mcswarm/radio/link_channel.hpp"
 
 namespace mcswarm {
 
@@ -68,10 +73,31 @@ struct UnitDiscLink {
   void validate(std::string_view key_path) const;
 };
 
+/// Makes the channels of a link model defined outside the library.
+class LinkModelFactory {
+ public:
+  virtual ~LinkModelFactory() = default;
+  /// One line for people: the model and its parameters.
+  [[nodiscard]] virtual std::string describe() const = 0;
+  /// The channel of one run (called once per run, and never during one).
+  [[nodiscard]] virtual std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment& environment) const = 0;
+};
+
+struct CustomLinkModel {
+  static constexpr std::string_view kName = "custom";
+
+  std::shared_ptr<const LinkModelFactory> factory;
+
+  [[nodiscard]] std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment& environment) const {
+    return factory->make_channel(environment);
+  }
+  void validate(std::string_view key_path) const;
+};
+
 /// One of the link models above, chosen at configuration time.
 class LinkModel {
  public:
-  using Alternative = std::variant<PaperLinkModel, PerfectLink, UnitDiscLink>;
+  using Alternative = std::variant<PaperLinkModel, PerfectLink, UnitDiscLink, CustomLinkModel>;
 
   LinkModel() = default;  ///< the paper's model with its defaults
   /// Any of the models above is a LinkModel (implicit on purpose: `LinkModel link = PerfectLink{};`).
@@ -79,13 +105,8 @@ class LinkModel {
     requires std::is_constructible_v<Alternative, Model>
   LinkModel(Model model) : model_(std::move(model)) {}  // NOLINT(google-explicit-constructor)
 
-  /// PDR for two nodes `distance` metres apart, in [0, 1].
-  [[nodiscard]] double delivery_probability(double distance) const {
-    return std::visit([distance](const auto& m) { return m.delivery_probability(distance); }, model_);
-  }
-  [[nodiscard]] double delivery_probability(Vec2 from, Vec2 to) const {
-    return delivery_probability(std::sqrt(squared_norm(to - from)));
-  }
+  /// The channel of one run in `environment` (validates the settings first).
+  [[nodiscard]] std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment& environment) const;
 
   [[nodiscard]] std::string_view name() const {
     return std::visit([](const auto& m) { return std::remove_cvref_t<decltype(m)>::kName; }, model_);

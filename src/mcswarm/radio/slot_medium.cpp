@@ -7,9 +7,22 @@
 
 namespace mcswarm {
 
-SlotMedium::SlotMedium(const LinkModel& link, std::uint64_t seed, std::size_t node_count)
-    : link_(link), seed_(seed), heard_(node_count, 0) {
-  link_.validate();
+SlotMedium::SlotMedium(const LinkModel& link, const LinkEnvironment& environment)
+    : channel_(link.make_channel(environment)),
+      seed_(environment.seed),
+      heard_(environment.node_count, 0),
+      pdr_(environment.node_count, 0.0) {}
+
+SlotMedium::SlotMedium(const SlotMedium& other)
+    : channel_(other.channel_->clone()),
+      seed_(other.seed_),
+      heard_(other.heard_),
+      pdr_(other.pdr_),
+      collisions_(other.collisions_) {}
+
+SlotMedium& SlotMedium::operator=(const SlotMedium& other) {
+  if (this != &other) *this = SlotMedium(other);
+  return *this;
 }
 
 void SlotMedium::deliver(Tick t, std::span<const std::optional<Frame>> outgoing, std::span<const Vec2> positions,
@@ -37,15 +50,15 @@ void SlotMedium::deliver(Tick t, std::span<const std::optional<Frame>> outgoing,
     if (frame.clear_channel_assessment && heard_[s] > 0) continue;
     received[s].transmitted = true;
     hear(s, nullptr);  // the sender's own receiver holds its own frame (half duplex, see header)
+    channel_->delivery_probabilities(t, frame.sender, positions, pdr_);
+    const std::uint64_t key_prefix =
+        stream_key_prefix(seed_, StreamKind::kLinkDelivery, static_cast<std::uint64_t>(t.count()), s);
     for (std::size_t r = 0; r < n; ++r) {
       if (r == s) continue;
-      const double pdr = link_.delivery_probability(positions[s], positions[r]);
+      const double pdr = pdr_[r];
       // A PDR of 0 or 1 decides without a draw; skipping it shifts nothing, since draws are keyed.
       if (pdr <= 0.0) continue;
-      if (pdr < 1.0 && counter_uniform(stream_key(seed_, StreamKind::kLinkDelivery, static_cast<std::uint64_t>(t.count()),
-                                                   s, r)) >= pdr) {
-        continue;
-      }
+      if (pdr < 1.0 && counter_uniform(stream_key_from_prefix(key_prefix, r)) >= pdr) continue;
       hear(r, &frame);
     }
   }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "mcswarm/app/explorer_swarm.hpp"
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/robot/rangefinders.hpp"
@@ -26,12 +27,15 @@ void validate_settings(const SimulationSettings& settings, std::size_t robot_cou
   validate(settings.explorer);
 }
 
-BufferId explorer_buffer(const MacProtocol& mac, std::string_view name) {
-  try {
-    return mac.buffer_id(name);
-  } catch (const Error& e) {
-    fail("radio.mac.buffers: the explorer queues into buffers named 'position' and 'coverage': {}", e.what());
+std::unique_ptr<SwarmController> make_controller(const SimulationSpec& spec, const MacProtocol& mac) {
+  const ControllerContext context{.robots = spec.arena.robots, .robot = spec.settings.robot, .mac = mac,
+                                  .seed = spec.settings.seed};
+  if (spec.settings.controller == nullptr) {
+    return std::make_unique<ExplorerSwarm>(context, spec.settings.explorer, spec.settings.cohesion);
   }
+  std::unique_ptr<SwarmController> controller = spec.settings.controller->make(context);
+  if (controller == nullptr) fail("controller '{}' made no controller", spec.settings.controller->name());
+  return controller;
 }
 
 }  // namespace
@@ -45,24 +49,45 @@ SimulationSpec::SimulationSpec(SimulationSettings settings_in, Arena arena_in)
 }
 
 SimulationState::SimulationState(const SimulationSpec& spec)
-    : medium(spec.settings.link, spec.settings.seed, spec.robot_count()), metrics(spec.truth) {
+    : medium(spec.settings.link, LinkEnvironment{.seed = spec.settings.seed, .node_count = spec.robot_count(),
+                                                 .scene = &spec.scene}),
+      metrics(spec.truth) {
   const std::size_t n = spec.robot_count();
   bodies.reserve(n);
   macs.reserve(n);
-  controllers.reserve(n);
   for (const RobotStart& start : spec.arena.robots) {
     bodies.push_back(BodyState{.pose = start.pose(), .velocity = {}, .angular_velocity = 0.0});
     macs.emplace_back(start.id, n, spec.settings.mac);
-    controllers.emplace_back(start.id, start.pose(), spec.settings.explorer, spec.settings.cohesion,
-                             spec.settings.robot);
   }
+  controller = make_controller(spec, macs.front());
   wheels.assign(n, WheelCommand{});
   outgoing.assign(n, std::nullopt);
   received.assign(n, Reception{});
+  messages.assign(n, std::nullopt);
+  outputs.assign(n, ControlOutput{});
   positions.assign(n, Vec2{});
   ranges.assign(n, RangeReadings{});
-  explorer_buffers = {explorer_buffer(macs.front(), "position"), explorer_buffer(macs.front(), "coverage")};
+  perceptions.assign(n, Perception{});
   series.reserve(static_cast<std::size_t>(spec.settings.duration.count() / kTicksPerSecond));
+}
+
+SimulationState::SimulationState(const SimulationState& other)
+    : now(other.now),
+      bodies(other.bodies),
+      wheels(other.wheels),
+      macs(other.macs),
+      controller(other.controller->clone()),
+      medium(other.medium),
+      outgoing(other.outgoing),
+      received(other.received),
+      messages(other.messages),
+      outputs(other.outputs),
+      positions(other.positions),
+      ranges(other.ranges),
+      perceptions(other.perceptions),
+      metrics(other.metrics),
+      series(other.series) {
+  series.reserve(other.series.capacity());
 }
 
 namespace {
@@ -81,58 +106,91 @@ void deliver_frames(SimulationState& state) {
 // Phase 5: metrics at whole seconds, before control (the reference logs in PreStep).
 void observe(SimulationState& state) {
   if (state.now.count() % kTicksPerSecond != 0) return;
-  state.series.push_back(state.metrics.sample(state.now, state.controllers, state.macs));
+  state.series.push_back(state.metrics.sample(state.now, *state.controller, state.macs));
 }
 
-// Phase 6 for one robot: radio reception, rangefinders (read for all robots at once before, since
-// no control step moves a body) and pose, then its control step.
-void sense_and_control(SimulationState& state, std::size_t i) {
-  MacProtocol& mac = state.macs[i];
-  const std::optional<ReceivedMessage> message = mac.receive(state.now, state.received[i]);
-  const Perception perception{
-      .now = state.now,
-      .pose = state.bodies[i].pose,
-      .ranges = state.ranges[i],
-      .received = message ? &message->payload : nullptr,
-      .criticality = mac.criticality(),
-  };
-  ControlOutput& output = state.control;
-  state.controllers[i].step(perception, output);
-  // Field by field: the step has just stored the two halves separately, and one 16-byte load of
-  // them would wait for both stores to drain instead of forwarding them.
-  state.wheels[i].left = output.wheels.left;
-  state.wheels[i].right = output.wheels.right;
-  for (const OutgoingMessage& outgoing : output.messages) {
-    mac.queue(state.explorer_buffers[static_cast<std::size_t>(outgoing.buffer)], outgoing.payload, state.now);
+// Phase 6a: radio reception, rangefinders (no control step moves a body, so all robots read at
+// once) and pose become each robot's perception.
+void sense(const SimulationSpec& spec, SimulationState& state) {
+  read_all_rangefinders(spec.settings.robot, spec.scene, state.bodies, state.ranges);
+  for (std::size_t i = 0; i < state.macs.size(); ++i) {
+    MacProtocol& mac = state.macs[i];
+    state.messages[i] = mac.receive(state.now, state.received[i]);
+    state.perceptions[i] = Perception{
+        .now = state.now,
+        .pose = state.bodies[i].pose,
+        .ranges = state.ranges[i],
+        .received = state.messages[i] ? &*state.messages[i] : nullptr,
+        .criticality = mac.criticality(),
+        .mac_counters = &mac.counters(),
+    };
+  }
+}
+
+// Phase 6b: the swarm's control step, then every output checked and applied: wheels for the next
+// tick, messages into the MACs.
+void control(const SimulationSpec& spec, SimulationState& state) {
+  for (ControlOutput& output : state.outputs) {
+    output.wheels = {};
+    output.messages.clear();
+  }
+  state.controller->step(state.perceptions, state.outputs);
+  for (std::size_t i = 0; i < state.macs.size(); ++i) {
+    ControlOutput& output = state.outputs[i];
+    MacProtocol& mac = state.macs[i];
+    check_control_output(output, mac.id(), state.now, spec.settings.robot, mac);
+    // Field by field: the step has just stored the two halves separately, and one 16-byte load of
+    // them would wait for both stores to drain instead of forwarding them.
+    state.wheels[i].left = output.wheels.left;
+    state.wheels[i].right = output.wheels.right;
+    for (OutgoingMessage& message : output.messages.items()) {
+      message.accepted = mac.queue(message.buffer, message.payload, state.now);
+    }
   }
 }
 
 // Phase 7: the maps' changes of this tick go into the run-wide metrics.
 void absorb_map_changes(SimulationState& state) {
-  for (auto& controller : state.controllers) {
-    state.metrics.absorb(controller.map().changes());
-    controller.clear_map_changes();
+  for (std::size_t i = 0; i < state.macs.size(); ++i) {
+    if (const ExplorationMap* map = state.controller->map(state.macs[i].id())) state.metrics.absorb(map->changes());
   }
 }
 
 }  // namespace
 
 void step(const SimulationSpec& spec, SimulationState& state) {
-  ++state.now;                                                              // 1. clock
-  mac_act(state);                                                           // 2. MAC act
+  ++state.now;                                                                   // 1. clock
+  mac_act(state);                                                                // 2. MAC act
   advance_bodies(spec.settings.robot, spec.scene, state.bodies, state.wheels);  // 3. motion and contacts
-  deliver_frames(state);                                                    // 4. medium
-  observe(state);                                                           // 5. observe (pre-control)
-  read_all_rangefinders(spec.settings.robot, spec.scene, state.bodies, state.ranges);  // 6. sense and control
-  for (std::size_t i = 0; i < state.controllers.size(); ++i) sense_and_control(state, i);
-  absorb_map_changes(state);                                                // 7. observe (post-control)
+  deliver_frames(state);                                                         // 4. medium
+  observe(state);                                                                // 5. observe (pre-control)
+  sense(spec, state);                                                            // 6. sense and control
+  control(spec, state);
+  absorb_map_changes(state);                                                     // 7. observe (post-control)
 }
 
 Simulation::Simulation(const SimulationSettings& settings)
-    : spec_(std::make_unique<const SimulationSpec>(settings)), state_(*spec_) {}
+    : Simulation(settings, generate_arena(settings.seed, settings.arena)) {}
 
 Simulation::Simulation(const SimulationSettings& settings, Arena arena)
-    : spec_(std::make_unique<const SimulationSpec>(settings, std::move(arena))), state_(*spec_) {}
+    : spec_(std::make_shared<const SimulationSpec>(settings, std::move(arena))), state_(*spec_) {}
+
+Simulation::Simulation(std::shared_ptr<const SimulationSpec> spec, SimulationState state)
+    : spec_(std::move(spec)), state_(std::move(state)) {}
+
+Simulation Simulation::copy() const { return Simulation(spec_, SimulationState(state_)); }
+
+void Simulation::add_observer(Ticks every, Observer observer) {
+  if (every.count() < 1) fail("an observer's interval must be at least 1 tick, not {}", every.count());
+  observers_.push_back({every, std::move(observer)});
+}
+
+void Simulation::step() {
+  mcswarm::step(*spec_, state_);
+  for (const ScheduledObserver& scheduled : observers_) {
+    if (state_.now.count() % scheduled.every.count() == 0) scheduled.observer(*spec_, state_);
+  }
+}
 
 void Simulation::run_until(Tick end) {
   while (state_.now < end) step();

@@ -6,8 +6,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "mcswarm/app/cohesion_policy.hpp"
+#include "mcswarm/app/controller.hpp"
 #include "mcswarm/app/explorer_settings.hpp"
 #include "mcswarm/core/tick.hpp"
 #include "mcswarm/radio/link_model.hpp"
@@ -26,6 +28,9 @@ struct SimulationSettings {
   MacSettings mac = MixedCriticalitySettings{};   ///< the MAC protocol and its buffers
   ExplorerSettings explorer;                      ///< the explorer's weights and variants
   CohesionPolicy cohesion = MixedCriticalityCohesion{};  ///< the paper's subject
+  /// The swarm's controller; null: the paper's explorer (with `explorer` and `cohesion`). Set by
+  /// code (a researcher's controller, the radio experiment's traffic), never by a config file.
+  std::shared_ptr<const ControllerFactory> controller;
 };
 
 /// The paper's k of the link model (1/dropoff factor), or 0 for models without one.

@@ -20,13 +20,18 @@ void SwarmMetrics::absorb(std::span<const CellChange> changes) {
   }
 }
 
-SecondSample SwarmMetrics::sample(Tick now, std::span<const ExplorerController> controllers,
-                                  std::span<const MacProtocol> macs) const {
+SecondSample SwarmMetrics::sample(Tick now, const SwarmController& controller, std::span<const MacProtocol> macs) const {
   SecondSample s;
   s.time_s = now.seconds();
   std::uint64_t known = 0;
-  for (const auto& controller : controllers) known += static_cast<std::uint64_t>(controller.map().known_count());
-  s.coverage = static_cast<double>(known) / static_cast<double>(controllers.size() * kCellCount);
+  std::size_t mapped = 0;
+  for (const MacProtocol& mac : macs) {
+    if (const ExplorationMap* map = controller.map(mac.id())) {
+      known += static_cast<std::uint64_t>(map->known_count());
+      ++mapped;
+    }
+  }
+  s.coverage = mapped == 0 ? 0.0 : static_cast<double>(known) / static_cast<double>(mapped * kCellCount);
   s.coverage_union = static_cast<double>(union_free_) / static_cast<double>(truth_->free_cell_count());
   std::size_t in_hi = 0;
   for (const auto& mac : macs) {

@@ -12,8 +12,8 @@
 #include <span>
 #include <vector>
 
+#include "mcswarm/app/controller.hpp"
 #include "mcswarm/app/exploration_map.hpp"
-#include "mcswarm/app/explorer_controller.hpp"
 #include "mcswarm/core/tick.hpp"
 #include "mcswarm/sim/metrics.hpp"
 #include "mcswarm/radio/mac_protocol.hpp"
@@ -28,9 +28,9 @@ class SwarmMetrics {
   /// Takes in one robot's map changes since its log was last cleared.
   void absorb(std::span<const CellChange> changes);
 
-  /// The sample at tick `now` (to be called before the control steps of that tick).
-  [[nodiscard]] SecondSample sample(Tick now, std::span<const ExplorerController> controllers,
-                                    std::span<const MacProtocol> macs) const;
+  /// The sample at tick `now` (to be called before the control steps of that tick). Coverage is
+  /// the mean over the robots whose controller keeps a map (0 if none does).
+  [[nodiscard]] SecondSample sample(Tick now, const SwarmController& controller, std::span<const MacProtocol> macs) const;
 
   /// Truly free cells that at least one robot has marked Free.
   [[nodiscard]] std::size_t union_free_cells() const { return union_free_; }
