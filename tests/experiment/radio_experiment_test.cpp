@@ -147,9 +147,12 @@ TEST(RadioExperiment, SameSeedSameReportOtherSeedAnother) {
 }
 
 TEST(RadioExperiment, LawHiTimeGrowsAndDeliveryFallsAsTheLineStretches) {
-  // k = 1/2: at 0.05 m spacing every link is at 0.95 (LO is stable, section 3.6); at 0.5 m the
-  // line spans 4.5 m, where the end-to-end PDR is 0.95 / (1 + 8^2) = 0.0146.
-  const RadioExperimentReport tight = run_radio_experiment(paper_line(0.05, PaperLinkModel::with_k(0.5)));
+  // k = 1/2: on a circle of radius 0.2 m every link is shorter than d0 = 0.5 m and at 0.95 (LO is
+  // stable, section 3.6); at 0.5 m spacing the line spans 4.5 m, where the end-to-end PDR is
+  // 0.95 / (1 + 8^2) = 0.0146.
+  RadioExperimentConfig huddle = paper_line(0.5, PaperLinkModel::with_k(0.5));
+  huddle.positions = circle_layout(10, 0.2);
+  const RadioExperimentReport tight = run_radio_experiment(huddle);
   const RadioExperimentReport wide = run_radio_experiment(paper_line(0.5, PaperLinkModel::with_k(0.5)));
   EXPECT_LT(tight.hi_fraction, 0.05);
   EXPECT_GT(wide.hi_fraction, 0.3);
@@ -158,6 +161,34 @@ TEST(RadioExperiment, LawHiTimeGrowsAndDeliveryFallsAsTheLineStretches) {
   // The end nodes of the wide line are the ones in HI.
   EXPECT_GT(wide.nodes.front().hi_fraction, wide.nodes[5].hi_fraction);
   EXPECT_GT(wide.nodes.back().hi_fraction, wide.nodes[5].hi_fraction);
+}
+
+// The paper's two buffers on a 10-node line at 0.5 m spacing for 300 s, as `mcswarm radio --csv`
+// wrote them when the experiment still had its own tick loop (mcswarm 0.1.0 at commit 0abdc5c).
+// Running the protocol through the simulation's tick instead must not change a digit.
+TEST(RadioExperiment, TheSimulationsTickGivesTheResultsOfTheFormerOwnLoop) {
+  const auto csv_of = [](double k) {
+    RadioExperimentConfig config = paper_line(0.5, PaperLinkModel::with_k(k));
+    config.duration = seconds_to_ticks(300);
+    std::ostringstream out;
+    write_radio_report_csv(run_radio_experiment(config), out);
+    return out.str();
+  };
+  EXPECT_EQ(csv_of(0.25), std::string(
+      "buffer,criticality,ttl_ticks,target_acks,period_ticks,queued,refused,confirmed,delivery_ratio,latency_median_ticks,latency_p95_ticks,latency_max_ticks,expired,flushed,pending,received_by_all,received_by_all_ratio,reception_latency_median_ticks,reception_latency_p95_ticks,reception_latency_max_ticks,hi_fraction,switches_to_hi,switches_to_lo,nodes,duration_ticks,seed\n"
+      "position,hi,80,9,100,3000,0,2798,0.9326666666666666,36,78,117,199,0,3,2988,0.996,17,40,98,0.3783066666666667,135,131,10,30000,1\n"
+      "coverage,hi,never,9,100,3000,0,2804,0.9346666666666666,78,5589,10089,0,0,196,2808,0.936,56,5575.500000000001,9999,0.3783066666666667,135,131,10,30000,1\n"));
+  EXPECT_EQ(csv_of(1.0), std::string(
+      "buffer,criticality,ttl_ticks,target_acks,period_ticks,queued,refused,confirmed,delivery_ratio,latency_median_ticks,latency_p95_ticks,latency_max_ticks,expired,flushed,pending,received_by_all,received_by_all_ratio,reception_latency_median_ticks,reception_latency_p95_ticks,reception_latency_max_ticks,hi_fraction,switches_to_hi,switches_to_lo,nodes,duration_ticks,seed\n"
+      "position,hi,80,9,100,3000,0,34,0.011333333333333334,75.5,85,85,2958,0,8,981,0.327,52,75,110,0.99465,10,0,10,30000,1\n"
+      "coverage,hi,never,9,100,3000,0,65,0.021666666666666667,13095,27275.2,29291,0,0,2935,74,0.024666666666666667,11690,27331.199999999997,28485,0.99465,10,0,10,30000,1\n"));
+}
+
+TEST(RadioExperiment, NodesCloserThanTwoBodyRadiiAreRefused) {
+  RadioExperimentConfig config = paper_line(0.5, PerfectLink{});
+  config.positions = line_layout(4, 0.07);
+  EXPECT_THAT(error_of([&] { (void)run_radio_experiment(config); }),
+              HasSubstr("nodes 0 and 1 are 0.07 m apart: every node is a Pi-Puck body and needs at least 0.0724 m"));
 }
 
 TEST(RadioExperiment, NaiveBroadcastDeliversWithoutConfirming) {

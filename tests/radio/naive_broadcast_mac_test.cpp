@@ -114,13 +114,13 @@ TEST(NaiveBroadcastSettings, ValidateNamesTheKey) {
   NaiveBroadcastSettings s;
   s.buffers = {"a", "a"};
   try {
-    s.validate();
+    s.validate(2);
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("radio.mac.buffers[1] \"a\" is used twice"));
   }
   s.buffers = {};
-  EXPECT_THROW(s.validate(), Error);
+  EXPECT_THROW(s.validate(2), Error);
   const NaiveBroadcastMac mac(NodeId(0), 2, {});
   EXPECT_EQ(mac.buffer_name(mac.buffer_id("position")), "position");
   EXPECT_THROW((void)mac.buffer_id("nope"), Error);

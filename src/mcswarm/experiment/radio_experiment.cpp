@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <bitset>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -13,9 +12,11 @@
 #include <system_error>
 #include <variant>
 
+#include "mcswarm/app/traffic_controller.hpp"
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
-#include "mcswarm/radio/slot_medium.hpp"
+#include "mcswarm/robot/pipuck_spec.hpp"
+#include "mcswarm/sim/simulation.hpp"
 
 namespace mcswarm {
 
@@ -131,6 +132,17 @@ void RadioExperimentConfig::validate() const {
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if (!std::isfinite(positions[i].x) || !std::isfinite(positions[i].y)) fail("node {}: position is not finite", i);
   }
+  // The nodes are Pi-Puck bodies standing still; overlapping bodies would push each other apart.
+  const double diameter = 2.0 * PiPuckSpec{}.body_radius;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    for (std::size_t j = i + 1; j < positions.size(); ++j) {
+      const double apart = distance(positions[i], positions[j]);
+      if (apart < diameter) {
+        fail("nodes {} and {} are {} m apart: every node is a Pi-Puck body and needs at least {} m (two body radii)",
+             i, j, apart, diameter);
+      }
+    }
+  }
   link.validate("radio.link");
   mcswarm::validate(mac, positions.size(), "radio.mac");
   const std::size_t buffer_count = std::visit([](const auto& settings) { return settings.buffers.size(); }, mac);
@@ -165,28 +177,65 @@ std::string describe_link(const LinkModel& link) {
 
 namespace {
 
-// One queued message: who sent it, when, and which peers have heard it so far.
+// One message a node queued: when, whether the MAC took it, and which peers have heard it so far.
 struct MessageRecord {
-  std::uint16_t sender = 0;
   std::uint8_t buffer = 0;
   Tick queued{};
-  std::bitset<kMaxMixedCriticalityNodes> heard_by{};
+  bool accepted = false;
+  std::vector<bool> heard_by{};  // per node
+  std::size_t heard_count = 0;
   std::optional<Tick> heard_by_all{};
   std::optional<Tick> confirmed{};
 };
 
-Payload encode_record(std::uint32_t index) {
-  Payload payload;
-  payload.size = 4;
-  for (std::size_t i = 0; i < 4; ++i) payload.bytes[i] = static_cast<std::uint8_t>(index >> (8 * i));
-  return payload;
-}
+// Follows every message of a run, tick by tick, from what the state shows after each step.
+class MessageTracker {
+ public:
+  explicit MessageTracker(std::size_t nodes) : records_(nodes) {}
 
-std::uint32_t decode_record(const Payload& payload) {
-  MCSWARM_ASSERT(payload.size == 4, "radio experiment payloads hold a 4-byte record index");
-  std::uint32_t index = 0;
-  for (std::size_t i = 0; i < 4; ++i) index |= static_cast<std::uint32_t>(payload.bytes[i]) << (8 * i);
-  return index;
+  void observe(const SimulationState& state) {
+    const std::size_t n = records_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (const auto& settled = state.macs[i].last_settlement();
+          settled && settled->outcome == Settlement::Outcome::kConfirmed) {
+        record(decode_traffic(settled->payload)).confirmed = settled->settle_tick;
+      }
+      if (const auto& message = state.messages[i]) {
+        MessageRecord& r = record(decode_traffic(message->payload));
+        if (!r.heard_by[i]) {
+          r.heard_by[i] = true;
+          if (++r.heard_count == n - 1) r.heard_by_all = state.now;
+        }
+      }
+      for (const OutgoingMessage& queued : state.outputs[i].messages) {
+        const TrafficMessageId id = decode_traffic(queued.payload);
+        MCSWARM_ASSERT(id.sender.index() == i && id.number == records_[i].size(), "traffic messages are numbered in order");
+        records_[i].push_back({.buffer = static_cast<std::uint8_t>(queued.buffer.index()),
+                               .queued = state.now,
+                               .accepted = queued.accepted,
+                               .heard_by = std::vector<bool>(n, false)});
+      }
+    }
+  }
+  /// Per sender, in the order queued.
+  [[nodiscard]] const std::vector<std::vector<MessageRecord>>& records() const { return records_; }
+
+ private:
+  MessageRecord& record(TrafficMessageId id) {
+    MCSWARM_ASSERT(id.sender.index() < records_.size() && id.number < records_[id.sender.index()].size(),
+                   "every message seen was queued before");
+    return records_[id.sender.index()][id.number];
+  }
+  std::vector<std::vector<MessageRecord>> records_;
+};
+
+// Static nodes as robots of an arena without walls or obstacles.
+Arena static_node_arena(const std::vector<Vec2>& positions) {
+  Arena arena;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    arena.robots.push_back({.id = NodeId(static_cast<std::uint16_t>(i)), .position = positions[i], .yaw_deg = 0});
+  }
+  return arena;
 }
 
 // Linear interpolation between order statistics, as numpy.percentile does by default.
@@ -211,62 +260,26 @@ LatencySummary summarise(std::vector<double> latencies) {
 RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) {
   config.validate();
   const std::size_t n = config.positions.size();
-  std::vector<MacProtocol> macs;
-  macs.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) macs.emplace_back(NodeId(static_cast<std::uint16_t>(i)), n, config.mac);
+  SimulationSettings settings;
+  settings.duration = config.duration;
+  settings.seed = config.seed;
+  settings.link = config.link;
+  settings.mac = config.mac;
+  settings.controller = std::make_shared<TrafficControllerFactory>(config.periods);
+  Simulation simulation(settings, static_node_arena(config.positions));
+  MessageTracker tracker(n);
+  simulation.add_observer(Ticks(1), [&](const SimulationSpec&, const SimulationState& state) { tracker.observe(state); });
+  simulation.run();
+
+  const std::vector<MacProtocol>& macs = simulation.state().macs;
   const std::size_t buffer_count = macs.front().buffer_count();
-  SlotMedium medium(config.link, config.seed, n);
-
-  // Everything the loop touches is sized here, so the tick loop itself does not allocate (apart
-  // from MAC queues growing to their high-water mark).
-  std::size_t expected_messages = 0;
-  for (const Ticks period : config.periods) expected_messages += n * static_cast<std::size_t>(config.duration / period + 1);
-  std::vector<MessageRecord> records;
-  records.reserve(expected_messages);
-  std::vector<Tick> next_due(n * buffer_count);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t b = 0; b < buffer_count; ++b) {
-      const auto offset = static_cast<std::int64_t>(i) * config.periods[b].count() / static_cast<std::int64_t>(n);
-      next_due[i * buffer_count + b] = Tick(1 + offset);
-    }
-  }
-  std::vector<std::optional<Frame>> outgoing(n);
-  std::vector<Reception> received(n);
-
-  for (Tick t(1); t <= Tick(config.duration.count()); ++t) {
-    for (std::size_t i = 0; i < n; ++i) {
-      outgoing[i] = macs[i].act(t);
-      if (const auto& settled = macs[i].last_settlement(); settled && settled->outcome == Settlement::Outcome::kConfirmed) {
-        records[decode_record(settled->payload)].confirmed = settled->settle_tick;
-      }
-    }
-    medium.deliver(t, outgoing, config.positions, received);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (const auto message = macs[i].receive(t, received[i])) {
-        MessageRecord& record = records[decode_record(message->payload)];
-        record.heard_by.set(i);
-        if (!record.heard_by_all && record.heard_by.count() == n - 1) record.heard_by_all = t;
-      }
-      for (std::size_t b = 0; b < buffer_count; ++b) {
-        Tick& due = next_due[i * buffer_count + b];
-        if (due != t) continue;
-        due += config.periods[b];
-        const auto index = static_cast<std::uint32_t>(records.size());
-        const BufferId buffer(static_cast<BufferId::rep_type>(b));
-        if (macs[i].queue(buffer, encode_record(index), t)) {
-          records.push_back({.sender = static_cast<std::uint16_t>(i), .buffer = static_cast<std::uint8_t>(b), .queued = t});
-        }
-      }
-    }
-  }
-
   RadioExperimentReport report;
   report.link_description = describe_link(config.link);
   report.mac_name = std::string(macs.front().name());
   report.confirms = std::holds_alternative<MixedCriticalitySettings>(config.mac);
   report.duration = config.duration;
   report.seed = config.seed;
-  report.collisions = medium.collisions();
+  report.collisions = simulation.state().medium.collisions();
   const auto ticks = static_cast<double>(config.duration.count());
 
   std::vector<std::vector<double>> confirmation(buffer_count);
@@ -274,16 +287,19 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
   std::vector<std::uint64_t> received_by_all(buffer_count, 0);
   std::vector<std::uint64_t> heard(n, 0);
   std::vector<std::uint64_t> audible(n, 0);  // messages node i could have heard (sent by others)
-  for (const MessageRecord& record : records) {
-    if (record.confirmed) confirmation[record.buffer].push_back(static_cast<double>((*record.confirmed - record.queued).count()));
-    if (record.heard_by_all) {
-      ++received_by_all[record.buffer];
-      reception[record.buffer].push_back(static_cast<double>((*record.heard_by_all - record.queued).count()));
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i == record.sender) continue;
-      ++audible[i];
-      heard[i] += record.heard_by.test(i) ? 1 : 0;
+  for (std::size_t sender = 0; sender < n; ++sender) {
+    for (const MessageRecord& record : tracker.records()[sender]) {
+      if (!record.accepted) continue;
+      if (record.confirmed) confirmation[record.buffer].push_back(static_cast<double>((*record.confirmed - record.queued).count()));
+      if (record.heard_by_all) {
+        ++received_by_all[record.buffer];
+        reception[record.buffer].push_back(static_cast<double>((*record.heard_by_all - record.queued).count()));
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i == sender) continue;
+        ++audible[i];
+        heard[i] += record.heard_by[i] ? 1 : 0;
+      }
     }
   }
 

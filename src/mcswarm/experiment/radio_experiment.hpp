@@ -1,8 +1,10 @@
-// A protocol-only experiment: static radio nodes, periodic traffic, no robots.
+// A protocol-only experiment: static radio nodes, periodic traffic, no exploring robots.
 //
 // `mcswarm radio` runs this. It places N nodes (on a line, on a circle, or from a file), gives
-// every node the same MAC and every buffer a queueing period, and runs the tick phases of the
-// simulation without motion or control: act, deliver, receive, then queue whatever traffic is due.
+// every node the same MAC and every buffer a queueing period, and runs the simulation's own tick
+// (sim/simulation.hpp) with the nodes as Pi-Puck bodies that stand still in an arena without walls
+// and a TrafficController (app/traffic_controller.hpp) as their application; an observer follows
+// every message after each step.
 // It answers the protocol researcher's questions without the exploration application on top: how
 // many messages does the network confirm, how long do they take, how much time do the nodes
 // spend in HI, as the distance (or the link model, or the threshold) changes.
@@ -18,8 +20,8 @@
 // interpolate linearly between order statistics (numpy's default).
 //
 // Traffic: for buffer b with period P, node i queues one message at ticks 1 + floor(i P / N) + m P
-// (m = 0, 1, ...), in the sense phase, so the nodes' messages are spread evenly over the period.
-// Each payload carries the index of its message record, which is how receptions are attributed.
+// (m = 0, 1, ...), in the control phase, so the nodes' messages are spread evenly over the period.
+// Each payload names its sender and number, which is how receptions are attributed.
 #pragma once
 
 #include <cstddef>
@@ -56,7 +58,7 @@ struct TrafficBuffer {
 TrafficBuffer parse_traffic_buffer(std::string_view spec, std::size_t nodes);
 
 struct RadioExperimentConfig {
-  std::vector<Vec2> positions;                     ///< metres, one per node (2..64 nodes)
+  std::vector<Vec2> positions;                     ///< metres, one per node (2..64 nodes, at least two body radii apart)
   LinkModel link;                                  ///< propagation model
   MacSettings mac = MixedCriticalitySettings{};    ///< protocol and buffers, the same for every node
   std::vector<Ticks> periods{Ticks(100), Ticks(100)};  ///< per MAC buffer: every node queues one message per period

@@ -3,44 +3,24 @@
 namespace mcswarm {
 namespace {
 
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
-
-MacProtocol::Alternative make_mac(NodeId self, std::size_t node_count, const MacSettings& settings) {
-  return std::visit(Overloaded{
-                        [&](const MixedCriticalitySettings& s) -> MacProtocol::Alternative {
-                          return MixedCriticalityMac(self, node_count, s);
-                        },
-                        [&](const NaiveBroadcastSettings& s) -> MacProtocol::Alternative {
-                          return NaiveBroadcastMac(self, node_count, s);
-                        },
-                    },
-                    settings);
-}
+template <class Settings>
+using ProtocolOf = typename std::remove_cvref_t<Settings>::Protocol;
 
 }  // namespace
 
 std::string_view mac_name(const MacSettings& settings) {
-  return std::visit(Overloaded{
-                        [](const MixedCriticalitySettings&) { return MixedCriticalityMac::kName; },
-                        [](const NaiveBroadcastSettings&) { return NaiveBroadcastMac::kName; },
-                    },
-                    settings);
+  return std::visit([](const auto& s) { return ProtocolOf<decltype(s)>::kName; }, settings);
 }
 
 void validate(const MacSettings& settings, std::size_t node_count, std::string_view key_path) {
-  std::visit(Overloaded{
-                 [&](const MixedCriticalitySettings& s) { s.validate(node_count, key_path); },
-                 [&](const NaiveBroadcastSettings& s) { s.validate(key_path); },
-             },
-             settings);
+  std::visit([&](const auto& s) { s.validate(node_count, key_path); }, settings);
 }
 
 MacProtocol::MacProtocol(NodeId self, std::size_t node_count, const MacSettings& settings)
-    : mac_(make_mac(self, node_count, settings)) {}
+    : mac_(std::visit(
+          [&](const auto& s) {
+            return Alternative(std::in_place_type<ProtocolOf<decltype(s)>>, self, node_count, s);
+          },
+          settings)) {}
 
 }  // namespace mcswarm

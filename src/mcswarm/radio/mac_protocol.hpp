@@ -1,10 +1,16 @@
 // MacProtocol: the one interface through which the simulation and the application use a node's MAC.
 //
 // The MAC protocols are a closed set, so this is a std::variant of them behind a thin class, not a
-// virtual base: a call is a branch on a small index rather than an indirect call, the MAC lives by
-// value inside the run state (no heap object per node), and adding a protocol means adding an
-// alternative here and its settings to `MacSettings`; the compiler then points at every place
-// that must handle it.
+// virtual base: a call is a branch on a small index rather than an indirect call (every node's MAC
+// is called three times per tick), and the MAC lives by value inside the run state (no heap object
+// per node).
+//
+// Adding a protocol: a class with the members MacProtocol forwards to below (name kName,
+// constructor `(NodeId self, std::size_t node_count, const Settings&)`, buffer_id, buffer_count,
+// buffer_name, queue, act, receive, criticality, last_hi_tick, counters, buffer_counters,
+// last_settlement, queued_messages), a settings struct with `using Protocol = TheClass;` and
+// `validate(node_count, key_path) const`, one more alternative of `MacSettings`, and its keys in the
+// config's key table. Everything here follows from the settings variant.
 //
 // The per-tick protocol, in the tick order of section 1.2 of the reference behaviour:
 //
@@ -32,6 +38,15 @@ namespace mcswarm {
 /// The settings of the protocol to run; the alternative chosen selects the protocol.
 using MacSettings = std::variant<MixedCriticalitySettings, NaiveBroadcastSettings>;
 
+namespace detail {
+template <class>
+struct ProtocolsOf;
+template <class... Settings>
+struct ProtocolsOf<std::variant<Settings...>> {
+  using type = std::variant<typename Settings::Protocol...>;
+};
+}  // namespace detail
+
 /// The protocol name ("mixed-criticality", "naive-broadcast") that `settings` selects.
 std::string_view mac_name(const MacSettings& settings);
 /// Throws Error naming the offending key under `key_path`.
@@ -39,7 +54,8 @@ void validate(const MacSettings& settings, std::size_t node_count, std::string_v
 
 class MacProtocol {
  public:
-  using Alternative = std::variant<MixedCriticalityMac, NaiveBroadcastMac>;
+  /// One protocol class per alternative of MacSettings, in the same order.
+  using Alternative = detail::ProtocolsOf<MacSettings>::type;
 
  private:
   // Defined before the public members that use them (their return types are deduced).

@@ -82,7 +82,11 @@ struct BufferSettings {
 /// never expires, 9 acks).
 std::vector<BufferSettings> paper_buffers();
 
+class MixedCriticalityMac;
+
 struct MixedCriticalitySettings {
+  using Protocol = MixedCriticalityMac;
+
   SlotTable slot_table;                               ///< empty: one slot per node (node i owns slot i of N)
   std::vector<BufferSettings> buffers = paper_buffers();  ///< in priority order, first = highest
   double threshold_a = 5.0;  ///< switch to HI when failed > a + b * busy (TOML: switch_threshold_a)

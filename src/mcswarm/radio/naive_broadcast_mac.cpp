@@ -7,7 +7,7 @@
 
 namespace mcswarm {
 
-void NaiveBroadcastSettings::validate(std::string_view key_path) const {
+void NaiveBroadcastSettings::validate(std::size_t /*node_count*/, std::string_view key_path) const {
   if (buffers.empty()) fail("{}.buffers must list at least one buffer name", key_path);
   if (buffers.size() > 255) fail("{}.buffers: at most 255 buffers, not {}", key_path, buffers.size());
   std::set<std::string_view> seen;
@@ -24,7 +24,7 @@ NaiveBroadcastMac::NaiveBroadcastMac(NodeId self, std::size_t node_count, const 
       names_(settings.buffers),
       buffer_counters_(settings.buffers.size()),
       fifo_(64) {
-  settings.validate();
+  settings.validate(node_count);
   MCSWARM_ASSERT(self.index() < node_count, "node id out of range");
 }
 

@@ -28,12 +28,17 @@
 
 namespace mcswarm {
 
+class NaiveBroadcastMac;
+
 struct NaiveBroadcastSettings {
+  using Protocol = NaiveBroadcastMac;
+
   std::uint32_t repeats = 3;  ///< extra copies of every message (numRepeats; 3 in the flocking experiment, 13 in the circle one)
   std::vector<std::string> buffers = {"position", "coverage"};  ///< names accepted by queue(); all share one FIFO
 
-  /// Throws Error naming the key, e.g. "radio.mac.buffers[1] \"position\" is used twice".
-  void validate(std::string_view key_path = "radio.mac") const;
+  /// Throws Error naming the key, e.g. "radio.mac.buffers[1] \"position\" is used twice". (Any
+  /// number of nodes can share the FIFO-per-node protocol, so `node_count` is not checked.)
+  void validate(std::size_t node_count, std::string_view key_path = "radio.mac") const;
 };
 
 class NaiveBroadcastMac {
