@@ -107,12 +107,16 @@ void sense_and_control(SimulationState& state, std::size_t i) {
   }
 }
 
-// Phase 7: the maps' changes of this tick go into the run-wide metrics.
+// Start of phase 6: every map's change log forgets the previous tick, so that after the step it
+// holds exactly this tick's changes (for phase 7 and for observers such as the trace recorder).
+void clear_map_changes(SimulationState& state) {
+  for (auto& controller : state.controllers) controller.clear_map_changes();
+}
+
+// Phase 7: the maps' changes of this tick go into the run-wide metrics (the logs are kept until the
+// next tick's control phase, for observers).
 void absorb_map_changes(SimulationState& state) {
-  for (auto& controller : state.controllers) {
-    state.metrics.absorb(controller.map().changes());
-    controller.clear_map_changes();
-  }
+  for (const auto& controller : state.controllers) state.metrics.absorb(controller.map().changes());
 }
 
 }  // namespace
@@ -124,6 +128,7 @@ void step(const SimulationSpec& spec, SimulationState& state) {
   deliver_frames(state);                                                    // 4. medium
   observe(state);                                                           // 5. observe (pre-control)
   read_all_rangefinders(spec.settings.robot, spec.scene, state.bodies, state.ranges);  // 6. sense and control
+  clear_map_changes(state);
   for (std::size_t i = 0; i < state.controllers.size(); ++i) sense_and_control(state, i);
   absorb_map_changes(state);                                                // 7. observe (post-control)
 }
