@@ -1,6 +1,6 @@
 # mcswarm: a deterministic simulator of Pi-Puck swarms on a mixed-criticality TDMA radio.
 #
-# The library is built module by module (core <- world <- robot <- radio <- app <- sim <- experiment,
+# The library is built module by module (core <- world <- robot <- radio <- app <- sim <- trace <- experiment,
 # see docs/architecture.md). Each module is an object library with its own test executable, so a
 # module and its tests build without the modules above it; libmcswarm.a bundles all of them for the
 # programs and benchmarks.
@@ -26,6 +26,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
 
 include(cmake/mcswarm_options.cmake)
 include(cmake/mcswarm_modules.cmake)

@@ -1,6 +1,6 @@
 # The library's modules, lowest first. Each module M is the object library mcswarm_M built from
 # src/mcswarm/M/*.cpp; it may use every module listed before it and none after it.
-set(MCSWARM_MODULES core world robot radio app sim experiment)
+set(MCSWARM_MODULES core world robot radio app sim trace experiment)
 
 set(_mcswarm_below "")
 foreach(module IN LISTS MCSWARM_MODULES)
@@ -19,6 +19,8 @@ foreach(module IN LISTS MCSWARM_MODULES)
   set(MCSWARM_OBJECTS_${module} ${_mcswarm_below} mcswarm_${module})
   list(APPEND _mcswarm_below mcswarm_${module})
 endforeach()
+# zlib writes and reads the trace format's gzip sections (docs/trace-format.md).
+target_link_libraries(mcswarm_trace PUBLIC ZLIB::ZLIB)
 get_target_property(_experiment_type mcswarm_experiment TYPE)
 if(_experiment_type STREQUAL "INTERFACE_LIBRARY")
   target_link_libraries(mcswarm_experiment INTERFACE tomlplusplus::tomlplusplus SQLite::SQLite3)

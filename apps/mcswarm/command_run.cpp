@@ -1,5 +1,5 @@
 // `mcswarm run`: one whole run of the exploration experiment, its per-second series as CSV, a
-// summary, and optionally a snapshot of one robot's map.
+// summary, optionally a snapshot of one robot's map and a trace of the whole run.
 #include <fmt/format.h>
 
 #include <fstream>
@@ -15,9 +15,10 @@
 namespace mcswarm::cli {
 namespace {
 
-struct RunOptions {
+struct CommandOptions {
   ConfigOptions config;
   std::string out_csv;
+  std::string trace;
   std::optional<double> snapshot_s;
   std::string snapshot_svg;
   std::string snapshot_csv;
@@ -33,7 +34,7 @@ void write_series_csv(const std::string& path, const std::vector<SecondSample>& 
   if (!out) fail("error while writing --out file '{}'", path);
 }
 
-void take_snapshot(const RunOptions& options, const Simulation& simulation) {
+void take_snapshot(const CommandOptions& options, const Simulation& simulation) {
   const auto& state = simulation.state();
   const auto& map = state.controllers[options.robot].map();
   if (!options.snapshot_svg.empty()) {
@@ -62,38 +63,43 @@ void print_summary(const ExperimentConfig& config, const Simulation& simulation)
              summary.messages_confirmed, summary.messages_expired);
 }
 
-void run_command(const RunOptions& options) {
+void run_command(const CommandOptions& options) {
   const ConfigSource source = options.config.source();
   const ExperimentConfig config = parse_config(source);
-  Simulation simulation(config);
   const bool snapshot = !options.snapshot_svg.empty() || !options.snapshot_csv.empty();
   if (snapshot != options.snapshot_s.has_value()) {
     fail("--snapshot T needs --svg FILE or --map-csv FILE, and they need --snapshot T");
   }
-  if (options.robot >= simulation.spec().robot_count()) {
-    fail("--robot {} does not exist: the run has robots 0..{}", options.robot, simulation.spec().robot_count() - 1);
+  if (options.robot >= static_cast<std::size_t>(config.arena.robot_count)) {  // at least 1 (parse_config)
+    fail("--robot {} does not exist: the run has robots 0..{}", options.robot, config.arena.robot_count - 1);
   }
+  RunOptions run;
   if (snapshot) {
-    const auto tick = static_cast<std::int64_t>(std::llround(*options.snapshot_s * kTicksPerSecond));
-    if (tick > config.duration.count()) {
+    const Tick tick(static_cast<std::int64_t>(std::llround(*options.snapshot_s * kTicksPerSecond)));
+    if (tick.count() > config.duration.count()) {
       fail("--snapshot {} is after the end of the run ({} s)", *options.snapshot_s, config.duration.count() / kTicksPerSecond);
     }
-    simulation.run_until(Tick(tick));
-    take_snapshot(options, simulation);
+    run.observer = [&options, tick](const Simulation& simulation) {
+      if (simulation.now() == tick) take_snapshot(options, simulation);
+    };
   }
-  simulation.run();
+  if (!options.trace.empty()) run.trace = TraceRequest{.path = options.trace, .config_text = run_config_text(source), .settings = {}};
+  const Simulation simulation = run_experiment(config, run);
   if (!options.out_csv.empty()) write_series_csv(options.out_csv, simulation.series());
   if (!options.quiet) print_summary(config, simulation);
+  if (!options.trace.empty() && !options.quiet) fmt::print("trace: {} (watch it with: mcswarm view {})\n", options.trace, options.trace);
 }
 
 void add_run_command(CLI::App& app) {
-  auto options = std::make_shared<RunOptions>();
+  auto options = std::make_shared<CommandOptions>();
   CLI::App* command = app.add_subcommand(
       "run", "Run the exploration experiment once (default 1200 s) and write its per-second metrics");
   options->config.add_to(*command);
   command->add_option("--out", options->out_csv,
                       "Write the per-second series as CSV (header row; columns time_s, coverage, coverage_union, "
                       "hi_fraction, messages_sent, messages_confirmed, messages_expired, false_occupied)");
+  command->add_option("--trace", options->trace,
+                      "Record the run into a trace file (docs/trace-format.md) to watch with `mcswarm view FILE`");
   command->add_option("--snapshot", options->snapshot_s, "Simulated time T in seconds at which to snapshot a robot's map")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--svg", options->snapshot_svg,

@@ -37,10 +37,44 @@ RunRecord make_run_record(const ExperimentConfig& config, const Simulation& simu
 RunFunction make_run_function(ConfigSource source) {
   return [source = std::move(source)](const RunSpec& spec) {
     const ExperimentConfig config = parse_config(source, spec.assignments);
-    Simulation simulation(config);
-    simulation.run();
-    return make_run_record(config, simulation);
+    return make_run_record(config, run_experiment(config));
   };
+}
+
+Simulation run_experiment(const ExperimentConfig& config, const RunOptions& options) {
+  Simulation simulation(config);
+  std::optional<TraceRecorder> recorder;
+  if (options.trace) {
+    recorder.emplace(simulation.spec(), make_trace_header(config, options.trace->config_text), options.trace->settings);
+  }
+  const auto observe = [&] {
+    if (recorder) recorder->observe(simulation.spec(), simulation.state());
+    if (options.observer) options.observer(simulation);
+  };
+  observe();
+  const Tick end(config.duration.count());
+  while (simulation.now() < end) {
+    simulation.step();
+    observe();
+  }
+  if (recorder) write_trace_file(options.trace->path, recorder->trace());
+  return simulation;
+}
+
+std::string run_config_text(const ConfigSource& source, std::span<const Assignment> assignments) {
+  ConfigSource with_run = source;
+  with_run.overrides.insert(with_run.overrides.end(), assignments.begin(), assignments.end());
+  return resolved_config_text(with_run);
+}
+
+TraceHeader make_trace_header(const ExperimentConfig& config, std::string config_text) {
+  TraceHeader header;
+  header.program_version = MCSWARM_VERSION;
+  header.seed = config.seed;
+  header.config_text = std::move(config_text);
+  header.policy = std::string(policy_name(config.cohesion));
+  header.link_k = link_k(config.link);
+  return header;
 }
 
 }  // namespace mcswarm

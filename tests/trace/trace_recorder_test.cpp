@@ -1,0 +1,212 @@
+// Tests of trace/trace_recorder.cpp: a recorded trace agrees with the run's own values, checked
+// against what the test itself observes of the simulation (poses, receptions, MAC counters, final
+// maps and goals, the per-second series), and survives the file format unchanged.
+#include "mcswarm/trace/trace_recorder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <map>
+
+#include "mcswarm/core/error.hpp"
+#include "mcswarm/trace/trace_format.hpp"
+
+namespace mcswarm {
+namespace {
+
+SimulationSettings short_run(CohesionPolicy policy, double k, std::uint64_t seed, int seconds) {
+  SimulationSettings settings;
+  settings.cohesion = policy;
+  settings.link = LinkModel{PaperLinkModel::with_k(k)};
+  settings.seed = seed;
+  settings.duration = seconds_to_ticks(seconds);
+  return settings;
+}
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+bool same_pose(const Pose& a, const Pose& b) {
+  return same_bits(a.position.x, b.position.x) && same_bits(a.position.y, b.position.y) && same_bits(a.yaw, b.yaw);
+}
+
+/// What the test sees of a run, tick by tick, without the recorder's code.
+struct Observed {
+  std::map<std::int64_t, std::vector<Pose>> poses;     ///< at every 10th tick and the last
+  std::vector<std::uint64_t> receptions;               ///< per robot: ticks it received a frame
+  std::vector<std::vector<CellStatus>> maps_at_half;   ///< every map at half time
+  std::vector<CellIndex> goals_at_half;
+  Tick half;
+};
+
+/// Runs `settings` with a recorder, and observes the same run independently.
+std::pair<Trace, Observed> record(const SimulationSettings& settings) {
+  Simulation simulation(settings);
+  TraceRecorder recorder(simulation.spec(), TraceHeader{.program_version = "test", .seed = 0, .config_text = "# test",
+                                                        .policy = "mixed", .link_k = 0.25, .end_tick = {}});
+  Observed observed;
+  const std::size_t robots = simulation.spec().robot_count();
+  observed.receptions.assign(robots, 0);
+  observed.half = Tick(settings.duration.count() / 2);
+  const auto observe = [&] {
+    const SimulationState& state = simulation.state();
+    recorder.observe(simulation.spec(), state);
+    if (state.now.count() % 10 == 0 || state.now.count() == settings.duration.count()) {
+      std::vector<Pose> poses;
+      for (const BodyState& body : state.bodies) poses.push_back(body.pose);
+      observed.poses[state.now.count()] = poses;
+    }
+    if (state.now > Tick(0)) {
+      for (std::size_t r = 0; r < robots; ++r) observed.receptions[r] += state.received[r].frame ? 1 : 0;
+    }
+    if (state.now == observed.half) {
+      for (const ExplorerController& controller : state.controllers) {
+        std::vector<CellStatus> cells;
+        for (int cx = 0; cx < kGridSize; ++cx)
+          for (int cy = 0; cy < kGridSize; ++cy) cells.push_back(controller.map().status(CellIndex{cx, cy}));
+        observed.maps_at_half.push_back(cells);
+        observed.goals_at_half.push_back(controller.goal());
+      }
+    }
+  };
+  observe();
+  while (simulation.now() < Tick(settings.duration.count())) {
+    simulation.step();
+    observe();
+  }
+  Trace trace = recorder.trace();
+  // Final state checks need the simulation: keep them here.
+  const SimulationState& state = simulation.state();
+  for (std::size_t r = 0; r < robots; ++r) {
+    // The map replayed from its change events is the robot's map, cell for cell.
+    std::vector<CellStatus> replayed(kCellCount, CellStatus::kUnknown);
+    for (const MapChange& change : trace.map_changes[r]) replayed[change.cell.linear()] = change.status;
+    for (int cx = 0; cx < kGridSize; ++cx) {
+      for (int cy = 0; cy < kGridSize; ++cy) {
+        const CellIndex cell{cx, cy};
+        EXPECT_EQ(replayed[cell.linear()], state.controllers[r].map().status(cell)) << "robot " << r << " cell " << cx << "," << cy;
+      }
+    }
+    EXPECT_EQ(trace.target_changes[r].back().cell, state.controllers[r].goal()) << "robot " << r;
+    // Criticality events agree with the MAC's own counters and level.
+    const MacCounters& counters = state.macs[r].counters();
+    std::uint64_t to_hi = 0;
+    std::uint64_t to_lo = 0;
+    std::uint64_t ticks_in_hi = 0;
+    bool in_hi = false;
+    std::int64_t hi_since = 0;
+    for (const CriticalityChange& change : trace.criticality_changes[r]) {
+      EXPECT_NE(change.level == Criticality::kHi, in_hi) << "robot " << r << ": a change to the level it has";
+      in_hi = change.level == Criticality::kHi;
+      if (in_hi) {
+        ++to_hi;
+        hi_since = change.tick.count();
+      } else {
+        ++to_lo;
+        ticks_in_hi += static_cast<std::uint64_t>(change.tick.count() - hi_since);
+      }
+    }
+    if (in_hi) ticks_in_hi += static_cast<std::uint64_t>(state.now.count() - hi_since) + 1;
+    EXPECT_EQ(to_hi, counters.switches_to_hi) << "robot " << r;
+    EXPECT_EQ(to_lo, counters.switches_to_lo) << "robot " << r;
+    EXPECT_EQ(ticks_in_hi, counters.ticks_in_hi) << "robot " << r;
+    // Frames sent: every payload and no-op frame the MAC counted is a transmission of the trace.
+    std::uint64_t payloads = 0;
+    std::uint64_t noops = 0;
+    for (const Transmission& transmission : trace.transmissions) {
+      if (transmission.sender.index() != r) continue;
+      (transmission.kind == Transmission::kNoop ? noops : payloads) += 1;
+    }
+    EXPECT_EQ(payloads, counters.payload_frames_sent) << "robot " << r;
+    EXPECT_EQ(noops, counters.noop_frames_sent) << "robot " << r;
+  }
+  EXPECT_EQ(first_series_difference(simulation.series(), trace_samples(trace)), "");
+  return {std::move(trace), std::move(observed)};
+}
+
+TEST(TraceRecorder, RecordsTheRunsOwnValues) {
+  const SimulationSettings settings = short_run(MixedCriticalityCohesion{}, 0.25, 3, 120);
+  const auto [trace, observed] = record(settings);
+  const std::size_t robots = trace.robot_count();
+  ASSERT_EQ(robots, 10u);
+
+  // Poses: exactly at every 10th tick, bit for bit.
+  ASSERT_EQ(trace.pose_ticks.size(), observed.poses.size());
+  ASSERT_EQ(trace.pose_ticks.size(), 1201u);
+  std::size_t frame = 0;
+  for (const auto& [tick, poses] : observed.poses) {
+    ASSERT_EQ(trace.pose_ticks[frame], Tick(tick));
+    for (std::size_t r = 0; r < robots; ++r) EXPECT_TRUE(same_pose(trace.pose(frame, r), poses[r])) << tick << " " << r;
+    ++frame;
+  }
+
+  // Deliveries: each robot received, in the trace, in as many ticks as it received a frame.
+  for (std::size_t r = 0; r < robots; ++r) {
+    std::uint64_t delivered = 0;
+    for (std::size_t i = 0; i < trace.transmissions.size(); ++i) delivered += trace.delivered(i, r) ? 1 : 0;
+    EXPECT_EQ(delivered, observed.receptions[r]) << "robot " << r;
+  }
+  // One owner per slot: one transmission per tick, from robot (t - 1) mod 10.
+  ASSERT_EQ(trace.transmissions.size(), 12000u);
+  for (const Transmission& transmission : trace.transmissions)
+    EXPECT_EQ(transmission.sender.index(), static_cast<std::size_t>((transmission.tick.count() - 1) % 10));
+
+  // Maps and targets replayed to half time equal the robots' maps and goals at half time.
+  for (std::size_t r = 0; r < robots; ++r) {
+    std::vector<CellStatus> replayed(kCellCount, CellStatus::kUnknown);
+    for (const MapChange& change : trace.map_changes[r]) {
+      if (change.tick <= observed.half) replayed[change.cell.linear()] = change.status;
+    }
+    EXPECT_EQ(replayed, observed.maps_at_half[r]) << "robot " << r;
+    CellIndex goal = trace.target_changes[r].front().cell;
+    for (const TargetChange& change : trace.target_changes[r]) {
+      if (change.tick <= observed.half) goal = change.cell;
+    }
+    EXPECT_EQ(goal, observed.goals_at_half[r]) << "robot " << r;
+  }
+
+  // The run switched to HI at least once, and each switch to HI was caused as the MAC's rule says:
+  // failed > a + b * busy with the paper's a = 5, b = 0.5.
+  std::size_t switches = 0;
+  for (const auto& changes : trace.criticality_changes) {
+    for (const CriticalityChange& change : changes) {
+      if (change.level != Criticality::kHi) continue;
+      ++switches;
+      EXPECT_GT(static_cast<double>(change.failed), 5.0 + 0.5 * static_cast<double>(change.busy));
+      EXPECT_LE(static_cast<double>(change.failed - 1), 5.0 + 0.5 * static_cast<double>(change.busy));
+    }
+  }
+  EXPECT_GT(switches, 0u);
+  EXPECT_EQ(trace.header.end_tick, Tick(12000));
+  EXPECT_EQ(trace.buffer_names, (std::vector<std::string>{"position", "coverage"}));
+}
+
+TEST(TraceRecorder, SameRunSameBytes) {
+  const SimulationSettings settings = short_run(ConstantCohesion{}, 0.5, 2, 20);
+  EXPECT_EQ(encode_trace(record(settings).first), encode_trace(record(settings).first));
+}
+
+TEST(TraceRecorder, RecordsTheLastTickWhenTheIntervalDoesNotDivideTheRun) {
+  const SimulationSettings settings = short_run(NoCohesion{}, 0.25, 1, 2);
+  Simulation simulation(settings);
+  TraceRecorder recorder(simulation.spec(), {}, TraceSettings{.pose_interval = Ticks(30)});
+  recorder.observe(simulation.spec(), simulation.state());
+  while (simulation.now() < Tick(200)) {
+    simulation.step();
+    recorder.observe(simulation.spec(), simulation.state());
+  }
+  EXPECT_EQ(recorder.trace().pose_ticks,
+            (std::vector<Tick>{Tick(0), Tick(30), Tick(60), Tick(90), Tick(120), Tick(150), Tick(180), Tick(200)}));
+  const TraceSettings never{.pose_interval = Ticks(0)};
+  EXPECT_THROW(TraceRecorder(simulation.spec(), {}, never), Error);
+}
+
+TEST(TraceRecorder, NaiveBroadcastHasNoCriticalityChanges) {
+  SimulationSettings settings = short_run(NoCohesion{}, 0.25, 1, 10);
+  settings.mac = NaiveBroadcastSettings{};
+  const Trace trace = record(settings).first;
+  for (const auto& changes : trace.criticality_changes) EXPECT_TRUE(changes.empty());
+  EXPECT_FALSE(trace.transmissions.empty());
+}
+
+}  // namespace
+}  // namespace mcswarm
