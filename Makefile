@@ -12,6 +12,7 @@ all: build
 
 deps:
 	@scripts/ensure-deps.sh
+	@scripts/ensure-viewer-deps.sh
 
 configure: deps
 	@test -f $(BUILD_DIR)/build.ninja || cmake --preset $(PRESET)

@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages mcswarm needs to build, test, benchmark and plot, if any are
-# missing. Safe to run any number of times: it does nothing when everything is present.
+# Installs the Debian 12 packages mcswarm needs to build, test, benchmark and plot, and to view and
+# test the browser viewer (node and npm, Debian's Chromium), if any are missing. Safe to run any
+# number of times: it does nothing when everything is present. The viewer's npm packages come
+# from scripts/ensure-viewer-deps.sh.
 set -euo pipefail
 
 packages=(
   g++ cmake ninja-build make pkg-config
-  libfmt-dev libcli11-dev libtomlplusplus-dev libsqlite3-dev nlohmann-json3-dev
+  libfmt-dev libcli11-dev libtomlplusplus-dev libsqlite3-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  chromium
 )
+# node and npm: Debian's nodejs and npm packages, unless a node (with npm) is installed already.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
 
 missing=()
 for package in "${packages[@]}"; do
