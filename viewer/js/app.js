@@ -23,14 +23,24 @@ function element(tag, attributes = {}, children = []) {
   return e;
 }
 
-async function embeddedTraces() {
+/** The bytes of base64 `text` (the browser's own decoder where it has one). */
+function fromBase64(text) {
+  if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(text);
+  const binary = atob(text);
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; ++i) bytes[i] = binary.charCodeAt(i);
+  return bytes;
+}
+
+async function embeddedTraces(phases) {
   const scripts = [...document.querySelectorAll('script[type="application/octet-stream"][data-trace]')];
   return Promise.all(
     scripts.map(async (script) => {
-      const response = await fetch(`data:application/octet-stream;base64,${script.textContent.trim()}`);
-      const bytes = new Uint8Array(await response.arrayBuffer());
+      const bytes = fromBase64(script.textContent.trim());
+      phases.bytes = performance.now();
       try {
-        return { name: script.dataset.trace, trace: await decodeTrace(bytes) };
+        phases.sections = {};
+        return { name: script.dataset.trace, trace: await decodeTrace(bytes, phases.sections) };
       } catch (error) {
         throw new Error(`${script.dataset.trace}: ${error.message}`);
       }
@@ -278,13 +288,16 @@ function push(array, value) {
 }
 
 async function main() {
-  const report = { ready: false, loadMs: null, error: null };
+  const phases = { script: performance.now() };
+  const report = { ready: false, loadMs: null, error: null, phases };
   window.mcswarmViewer = report;
   const root = document.getElementById('viewer');
   try {
-    const loaded = await embeddedTraces();
+    const loaded = await embeddedTraces(phases);
+    phases.decoded = performance.now();
     if (loaded.length === 0) throw new Error('the page holds no trace');
     const viewer = new Viewer(root, loaded);
+    phases.indexed = performance.now();
     viewer.render();
     report.loadMs = performance.now();
     report.viewer = viewer;

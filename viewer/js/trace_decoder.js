@@ -147,29 +147,25 @@ const readers = {
     for (let f = 0; f < frames; ++f) t.poseTicks[f] = next('frame tick');
     const values = 3 * robots * frames;
     const planes = r.take(8 * values, 'pose planes');
-    // Gather the 8 planes back into little-endian 64-bit deltas (as two 32-bit halves), undo the
-    // XOR with the previous frame series by series, and store the doubles frame-major:
+    // Each value's 8 bytes come from the 8 planes; the low and high 32-bit halves of the 64-bit
+    // XOR delta are undone series by series and written straight into the frame-major doubles:
     // poses[(frame * robots + robot) * 3 + component].
-    const bits = new Uint32Array(2 * values);
-    const bytes = new Uint8Array(bits.buffer);
-    for (let b = 0; b < 8; ++b) {
-      const plane = planes.subarray(b * values, (b + 1) * values);
-      for (let i = 0; i < values; ++i) bytes[8 * i + b] = plane[i];
-    }
-    const doubles = new Float64Array(bits.buffer);
+    const p = [];
+    for (let b = 0; b < 8; ++b) p.push(planes.subarray(b * values, (b + 1) * values));
+    const [p0, p1, p2, p3, p4, p5, p6, p7] = p;
     t.poses = new Float64Array(values);
+    const words = new Uint32Array(t.poses.buffer);
     for (let s = 0; s < 3 * robots; ++s) {
       const robot = Math.floor(s / 3);
       const component = s % 3;
       let lo = 0;
       let hi = 0;
-      for (let f = 0; f < frames; ++f) {
-        const i = s * frames + f;
-        lo ^= bits[2 * i];
-        hi ^= bits[2 * i + 1];
-        bits[2 * i] = lo;
-        bits[2 * i + 1] = hi;
-        t.poses[(f * robots + robot) * 3 + component] = doubles[i];
+      for (let f = 0, i = s * frames; f < frames; ++f, ++i) {
+        lo ^= p0[i] | (p1[i] << 8) | (p2[i] << 16) | (p3[i] << 24);
+        hi ^= p4[i] | (p5[i] << 8) | (p6[i] << 16) | (p7[i] << 24);
+        const k = 2 * ((f * robots + robot) * 3 + component);
+        words[k] = lo;
+        words[k + 1] = hi;
       }
     }
   },
@@ -298,8 +294,9 @@ function readLevel(r, what) {
  * robots, robotCount), poses (poseTicks, poses frame-major x/y/yaw), transmissions (txTicks,
  * txSenders, txKinds, txReceivers with maskBytes bytes each, bufferNames), per-robot initialLevels
  * and levelChanges, grid and per-robot mapChanges and targets, and metrics by column name.
+ * `timings`, if given, receives per section the milliseconds spent inflating and parsing it.
  */
-export async function decodeTrace(bytes) {
+export async function decodeTrace(bytes, timings = null) {
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   if (bytes.length < MAGIC.length || MAGIC.some((b, i) => bytes[i] !== b)) {
     throw new TraceError('not an mcswarm trace (it does not start with the trace magic bytes)');
@@ -337,11 +334,14 @@ export async function decodeTrace(bytes) {
     if (rawSize > Math.min(2 ** 31, storedSize * 1032 + 64)) {
       throw new TraceError(`section ${tag} is corrupt: it declares ${rawSize} bytes in ${storedSize} compressed bytes`);
     }
+    const started = performance.now();
     const raw = await gunzip(stored, tag);
+    const inflated = performance.now();
     if (raw.length !== rawSize) throw new TraceError(`section ${tag} is corrupt: it holds ${raw.length} bytes, not the ${rawSize} it declares`);
     const reader = new SectionReader(raw, tag);
     readers[tag](reader, trace);
     reader.end();
+    if (timings) timings[tag] = { inflateMs: inflated - started, parseMs: performance.now() - inflated };
   }
   if (at !== bytes.length) throw new TraceError(`corrupt: ${bytes.length - at} bytes after its last section (byte ${at})`);
   for (const tag of SECTIONS) if (!seen.has(tag)) throw new TraceError(`incomplete: it has no ${tag} section`);
