@@ -29,3 +29,20 @@ if(_cli_tests)
   add_dependencies(cli_tests mcswarm_cli)
   gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
+
+# The trace format's reference reader in Python (tools/read_trace.py) against the program's output.
+add_test(NAME trace_python_reader
+         COMMAND /usr/bin/python3 -m unittest -v ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_read_trace.py)
+set_tests_properties(trace_python_reader PROPERTIES LABELS trace
+  ENVIRONMENT "MCSWARM_CLI=$<TARGET_FILE:mcswarm_cli>;MCSWARM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The viewer (viewer/): its JavaScript unit tests with node's test runner, and the real-browser
+# test (playwright-core driving Debian's Chromium, headless). The npm packages come from
+# scripts/ensure-viewer-deps.sh, run as a test fixture (and by `make test` before ctest).
+add_test(NAME viewer_npm_deps COMMAND ${PROJECT_SOURCE_DIR}/scripts/ensure-viewer-deps.sh)
+set_tests_properties(viewer_npm_deps PROPERTIES FIXTURES_SETUP viewer_npm LABELS viewer)
+add_test(NAME viewer_js_unit COMMAND node --test ${PROJECT_SOURCE_DIR}/viewer/test/unit)
+set_tests_properties(viewer_js_unit PROPERTIES LABELS viewer)
+add_test(NAME viewer_browser COMMAND node --test ${PROJECT_SOURCE_DIR}/viewer/test/browser)
+set_tests_properties(viewer_browser PROPERTIES LABELS viewer FIXTURES_REQUIRED viewer_npm RUN_SERIAL TRUE TIMEOUT 900
+  ENVIRONMENT "MCSWARM_CLI=$<TARGET_FILE:mcswarm_cli>;MCSWARM_ARTIFACTS=${PROJECT_BINARY_DIR}/test-artifacts/viewer")
