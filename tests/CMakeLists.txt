@@ -31,8 +31,7 @@ if(_cli_tests)
 endif()
 
 # The trace format's reference reader in Python (tools/read_trace.py) against the program's output.
-add_test(NAME trace_python_reader
-         COMMAND /usr/bin/python3 -m unittest -v ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_read_trace.py)
+add_test(NAME trace_python_reader COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_read_trace.py -v)
 set_tests_properties(trace_python_reader PROPERTIES LABELS trace
   ENVIRONMENT "MCSWARM_CLI=$<TARGET_FILE:mcswarm_cli>;MCSWARM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
