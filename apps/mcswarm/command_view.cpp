@@ -203,12 +203,12 @@ void view_command(const ViewOptions& options) {
   std::vector<EmbeddedTrace> embedded;
   Tick end;
   for (const std::string& path : options.traces) {
-    std::string bytes = read_file(path);
-    const Trace trace = decode_trace(bytes, path);
+    const Trace trace = decode_trace(read_file(path), path);
     end = std::max(end, trace.header.end_tick);
     if (options.robot && *options.robot >= trace.robot_count())
       fail("--robot {} does not exist: '{}' has robots 0..{}", *options.robot, path, trace.robot_count() - 1);
-    embedded.push_back({std::filesystem::path(path).filename().string(), std::move(bytes)});
+    // Recompressed as small as zlib goes: the page is smaller and opens faster.
+    embedded.push_back({std::filesystem::path(path).filename().string(), encode_trace(trace, TraceCompression::kSmallest)});
   }
   const std::string page = viewer_page(embedded);
   if (options.png_time) {

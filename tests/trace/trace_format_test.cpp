@@ -95,6 +95,14 @@ TEST(TraceFormat, RoundTripKeepsEveryValue) {
   expect_same_trace(trace, decode_trace(bytes, "memory"));
 }
 
+TEST(TraceFormat, TheSmallestCompressionReadsTheSame) {
+  const Trace trace = recorded(60);
+  const std::string fastest = encode_trace(trace);
+  const std::string smallest = encode_trace(trace, TraceCompression::kSmallest);
+  EXPECT_LT(smallest.size(), fastest.size());
+  expect_same_trace(trace, decode_trace(smallest, "smallest"));
+}
+
 TEST(TraceFormat, RoundTripThroughAFile) {
   const Trace trace = recorded(5);
   const auto path = std::filesystem::temp_directory_path() / "mcswarm-trace-format-test.trace";

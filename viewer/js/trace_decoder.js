@@ -92,9 +92,13 @@ function tickReader(r, endTick) {
 }
 
 async function gunzip(stored, tag) {
-  const stream = new Blob([stored]).stream().pipeThrough(new DecompressionStream('gzip'));
+  // Written straight into the stream (a Blob would copy the bytes out of the page and back).
+  const stream = new DecompressionStream('gzip');
+  const writer = stream.writable.getWriter();
+  writer.write(stored).catch(() => {});
+  writer.close().catch(() => {});
   try {
-    return new Uint8Array(await new Response(stream).arrayBuffer());
+    return new Uint8Array(await new Response(stream.readable).arrayBuffer());
   } catch (error) {
     throw new TraceError(`section ${tag} is corrupt: its gzip data cannot be read (${error.message})`);
   }

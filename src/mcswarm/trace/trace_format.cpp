@@ -68,8 +68,10 @@ enum class Packing : std::uint8_t {
 /// up or the packing changes, so a section is never held whole uncompressed.
 class SectionWriter {
  public:
-  SectionWriter() {
-    MCSWARM_ASSERT(deflateInit2(&stream_, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) == Z_OK, "zlib deflateInit2 failed");
+  /// With TraceCompression::kSmallest every part is deflated at zlib level 9, whatever it asks for.
+  explicit SectionWriter(TraceCompression compression) : smallest_(compression == TraceCompression::kSmallest) {
+    const auto [level, strategy] = zlib_parameters(Packing::kDeflate);
+    MCSWARM_ASSERT(deflateInit2(&stream_, level, Z_DEFLATED, 15 + 16, 8, strategy) == Z_OK, "zlib deflateInit2 failed");
     buffer_.reserve(kBufferSize);
   }
   SectionWriter(const SectionWriter&) = delete;
@@ -78,7 +80,7 @@ class SectionWriter {
 
   /// The bytes written from now on are packed as `packing`.
   void pack_as(Packing packing) {
-    if (packing == packing_) return;
+    if (packing == packing_ || smallest_) return;
     flush();
     const auto [level, strategy] = zlib_parameters(packing);
     int result = Z_BUF_ERROR;
@@ -144,7 +146,8 @@ class SectionWriter {
  private:
   static constexpr std::size_t kBufferSize = std::size_t{1} << 16;
 
-  static std::pair<int, int> zlib_parameters(Packing packing) {
+  std::pair<int, int> zlib_parameters(Packing packing) const {
+    if (smallest_) return {9, Z_DEFAULT_STRATEGY};
     switch (packing) {
       case Packing::kDeflate: return {1, Z_DEFAULT_STRATEGY};
       case Packing::kRunLength: return {1, Z_RLE};
@@ -182,6 +185,7 @@ class SectionWriter {
     stream_.avail_out = static_cast<uInt>(out_.size() - used);
   }
 
+  bool smallest_;
   z_stream stream_{};
   Packing packing_ = Packing::kDeflate;
   std::string buffer_;
@@ -413,7 +417,7 @@ std::string_view le_bytes(const T& v) {
 
 /// Writes the whole file to `sink`, section by section.
 template <class Sink>
-void write_trace(const Trace& trace, Sink&& sink) {
+void write_trace(const Trace& trace, TraceCompression compression, Sink&& sink) {
   MCSWARM_ASSERT(trace.initial_criticality.size() == trace.robot_count() &&
                      trace.criticality_changes.size() == trace.robot_count() &&
                      trace.map_changes.size() == trace.robot_count() && trace.target_changes.size() == trace.robot_count(),
@@ -424,7 +428,7 @@ void write_trace(const Trace& trace, Sink&& sink) {
   sink(le_bytes(version));
   sink(le_bytes(sections));
   for (const Tag& tag : kSectionOrder) {
-    SectionWriter section;
+    SectionWriter section(compression);
     write_section(tag, trace, section);
     const std::uint64_t raw_size = section.raw_size();
     const std::string stored = section.finish();
@@ -799,9 +803,9 @@ std::string printable_tag(std::string_view tag) {
 
 }  // namespace
 
-std::string encode_trace(const Trace& trace) {
+std::string encode_trace(const Trace& trace, TraceCompression compression) {
   std::string out;
-  write_trace(trace, [&out](std::string_view bytes) { out.append(bytes); });
+  write_trace(trace, compression, [&out](std::string_view bytes) { out.append(bytes); });
   return out;
 }
 
@@ -861,7 +865,7 @@ Trace decode_trace(std::string_view bytes, std::string_view name) {
 void write_trace_file(const std::filesystem::path& path, const Trace& trace) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) fail_runtime("cannot write the trace file '{}'", path.string());
-  write_trace(trace, [&out](std::string_view bytes) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+  write_trace(trace, TraceCompression::kFastest, [&out](std::string_view bytes) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
   out.close();
   if (!out) fail_runtime("error while writing the trace file '{}'", path.string());
 }

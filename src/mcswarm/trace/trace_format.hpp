@@ -29,8 +29,14 @@ inline constexpr std::uint32_t kTraceFormatVersion = 1;
 /// transfers that strip the eighth bit or translate line ends).
 inline constexpr std::string_view kTraceMagic{"\x89MCSTRC\n", 8};
 
-/// The trace as file bytes. Deterministic: the same trace gives the same bytes.
-std::string encode_trace(const Trace& trace);
+/// How hard the writer compresses. Both give the same format, and readers cannot tell them apart.
+enum class TraceCompression : std::uint8_t {
+  kFastest,   ///< what recording uses: zlib level 1, the nearly random parts stored (docs/trace-format.md)
+  kSmallest,  ///< zlib level 9 throughout: about a third smaller, for embedding (mcswarm view)
+};
+
+/// The trace as file bytes. Deterministic: the same trace and compression give the same bytes.
+std::string encode_trace(const Trace& trace, TraceCompression compression = TraceCompression::kFastest);
 /// Parses file bytes; `name` (a path) appears in error messages.
 Trace decode_trace(std::string_view bytes, std::string_view name);
 
