@@ -149,7 +149,8 @@ void control(const SimulationSpec& spec, SimulationState& state) {
   }
 }
 
-// Phase 7: the maps' changes of this tick go into the run-wide metrics.
+// Phase 7: the maps' changes of this tick go into the run-wide metrics (each controller empties its
+// maps' logs at the start of its step, so after the step they hold this tick's changes, for observers).
 void absorb_map_changes(SimulationState& state) {
   for (std::size_t i = 0; i < state.macs.size(); ++i) {
     if (const ExplorationMap* map = state.controller->map(state.macs[i].id())) state.metrics.absorb(map->changes());
