@@ -36,6 +36,12 @@ if(MCSWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The Python module `mcswarm` (python/, docs/python.md): on when Debian's python3 and pybind11 are
+# found, so that the normal build and `make test` include it.
+include(cmake/mcswarm_python.cmake)
+if(MCSWARM_PYTHON)
+  add_subdirectory(python)
+endif()
 if(MCSWARM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -7,6 +7,9 @@ foreach(module IN LISTS MCSWARM_MODULES)
   file(GLOB _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mcswarm/${module}/*.cpp)
   if(_sources)
     add_library(mcswarm_${module} OBJECT ${_sources})
+    # Position-independent, so that the same objects link into the Python extension (a shared
+    # object) as well as into the programs; measured to cost the CLI's whole run no more than noise.
+    set_target_properties(mcswarm_${module} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_include_directories(mcswarm_${module} PUBLIC ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(mcswarm_${module} PUBLIC mcswarm_options fmt::fmt ${_mcswarm_below})
     list(APPEND MCSWARM_OBJECT_MODULES ${module})

@@ -151,6 +151,9 @@ class ExplorationMap {
     return cells_[cell.linear()];
   }
   [[nodiscard]] bool is_frontier(CellIndex cell) const { return status(cell) == CellStatus::kFrontier; }
+  /// Every cell's status, at index CellIndex::linear() (cx * 61 + cy): for readers that look at the
+  /// whole grid without a copy (the Python module's 61 x 61 view).
+  [[nodiscard]] const std::array<CellStatus, kCellCount>& cells() const { return cells_; }
 
   /// A local observation: store `value` (Free or Occupied), overwriting whatever the cell held.
   /// Free also turns the cell's Unknown neighbours into frontiers.
