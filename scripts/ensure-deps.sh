@@ -8,6 +8,8 @@ packages=(
   libfmt-dev libcli11-dev libtomlplusplus-dev libsqlite3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  python3-dev pybind11-dev python3-pybind11 python3-pandas python3-pytest
+  python3-pip python3-setuptools python3-wheel
 )
 
 missing=()

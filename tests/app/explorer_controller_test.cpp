@@ -87,6 +87,12 @@ TEST_F(Explorer, ADefaultPerceptionSeesNothing) {
 
 TEST_F(Explorer, StartOffTheMapIsAnError) { EXPECT_THROW(make(NoCohesion{}, {3.2, 0.0}), Error); }
 
+// Walls beyond the map (arena.half_extent > 3.05) let a robot drive off it: bad input, an Error.
+TEST_F(Explorer, LeavingTheMapIsAnError) {
+  ExplorerController robot = make(NoCohesion{}, {3.0, 0.0});
+  EXPECT_THROW(robot.step(at(7, {3.2, 0.0})), Error);
+}
+
 TEST_F(Explorer, BuffersArePositionFirstUnlessToldOtherwise) {
   EXPECT_EQ(ExplorerBuffers{}.position, BufferId(0));
   EXPECT_EQ(ExplorerBuffers{}.coverage, BufferId(1));

@@ -37,7 +37,13 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   if (in.criticality == Criticality::kHi) last_hi_ = now;
 
   const CellIndex cur = cell_of(in.pose.position);
-  MCSWARM_ASSERT(cur.valid(), "a robot left the 61 x 61 map");
+  // Reachable with a config whose walls stand beyond the map (arena.half_extent > 3.05 m): bad
+  // input, not a broken invariant.
+  if (!cur.valid()) {
+    fail("explorer node{} at tick {}: the robot is at ({}, {}) m, outside the 61 x 61 map (+-3.05 m); an arena "
+         "whose walls stand beyond the map (arena.half_extent > 3.05) lets robots leave it",
+         self_.value(), now.count(), in.pose.position.x, in.pose.position.y);
+  }
 
   // 2. Obstacles seen by the rangefinders (most steps see none, and skip the call).
   bool clear = true;
