@@ -8,8 +8,11 @@ foreach(module IN LISTS MCSWARM_MODULES)
   if(_sources)
     add_library(mcswarm_${module} OBJECT ${_sources})
     # Position-independent, so that the same objects link into the Python extension (a shared
-    # object) as well as into the programs; measured to cost the CLI's whole run no more than noise.
+    # object) as well as into the programs. Without -fPIC's assumption that a global function may
+    # be replaced at load time, which would keep GCC from inlining it within its own file: nothing
+    # here is interposed. (README, "Python": the CLI's run costs the same as before.)
     set_target_properties(mcswarm_${module} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(mcswarm_${module} PRIVATE -fno-semantic-interposition)
     target_include_directories(mcswarm_${module} PUBLIC ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(mcswarm_${module} PUBLIC mcswarm_options fmt::fmt ${_mcswarm_below})
     list(APPEND MCSWARM_OBJECT_MODULES ${module})

@@ -112,8 +112,9 @@ class PySimulation {
 
   void check_can_step(const char* what) const {
     if (stepping_) {
-      throw py::value_error(fmt::format("{}() was called from inside this simulation's own step (an observer, policy or "
-                                        "controller); they may read the simulation but not change it",
+      throw py::value_error(fmt::format("{}() was called while this simulation is stepping (from its own observer, "
+                                        "policy or controller, or from another thread); they may read the simulation "
+                                        "but not change it",
                                         what));
     }
     if (failure_) {
