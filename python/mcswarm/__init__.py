@@ -44,7 +44,7 @@ Observer = Union[Callable[[Simulation], None], Tuple[Callable[[Simulation], None
 
 
 def run(config: Union[Config, str, os.PathLike, None] = None, *, policy=None, k: Optional[float] = None,
-        seed: Optional[int] = None, duration: Optional[int] = None, controller=None,
+        seed: Optional[int] = None, duration: Optional[int] = None, controller=None, link=None,
         observers: Iterable[Observer] = ()):
     """One whole run; its per-second series as a pandas DataFrame.
 
@@ -53,7 +53,8 @@ def run(config: Union[Config, str, os.PathLike, None] = None, *, policy=None, k:
     Python policy (an object with ``weight(ctx)``, a callable, or a class, instantiated for this run).
     ``k`` (1/m), ``seed`` and ``duration`` (simulated seconds) override radio.link.k,
     experiment.seed and experiment.duration_s. ``controller``: a Python controller factory (see
-    :class:`SwarmController`) instead of the paper's explorer. ``observers``: callables called with
+    :class:`SwarmController`) instead of the paper's explorer. ``link``: a Python link-model factory
+    (docs/python.md) instead of the config's link model. ``observers``: callables called with
     the :class:`Simulation` once a simulated second, or (callable, every_ticks) pairs.
 
     The columns are those of ``mcswarm run --out`` (time_s, coverage, coverage_union, hi_fraction,
@@ -61,12 +62,12 @@ def run(config: Union[Config, str, os.PathLike, None] = None, *, policy=None, k:
     ``frame.attrs`` holds the run's policy, k and seed. Bad keys or values raise ConfigError.
     """
     observers = list(observers)
-    if controller is None and not observers and (policy is None or isinstance(policy, str)):
+    if controller is None and link is None and not observers and (policy is None or isinstance(policy, str)):
         result = _mcswarm._run_builtin(config, policy, k, seed, duration)
         frame = result["series"]
         frame.attrs.update(policy=result["policy"], k=result["k"], seed=result["seed"])
         return frame
-    simulation = Simulation(config, seed=seed, k=k, duration=duration, policy=policy, controller=controller)
+    simulation = Simulation(config, seed=seed, k=k, duration=duration, policy=policy, controller=controller, link=link)
     for observer in observers:
         if isinstance(observer, tuple):
             callback, every = observer

@@ -39,13 +39,16 @@ struct RunRequest {
   PyConfig config;
   py::object policy;      ///< a Python cohesion policy (object or callable), or None
   py::object controller;  ///< a Python controller factory, or None
+  py::object link;        ///< a Python link-model factory, or None
 };
 
 /// `config` (None: the paper's; a Config; or a path to a TOML file) with the keyword overrides
 /// applied: policy (a built-in name, or a Python policy: a class is instantiated once per run),
-/// k, seed and duration (seconds). Bad values are a ConfigError naming the key.
+/// k, seed and duration (seconds); controller and link replace the explorer and the config's link
+/// model. Bad values are a ConfigError naming the key.
 RunRequest make_run_request(const py::object& config, const py::object& policy, const py::object& k,
-                            const py::object& seed, const py::object& duration, const py::object& controller);
+                            const py::object& seed, const py::object& duration, const py::object& controller,
+                            const py::object& link);
 
 /// The settings of a run: the request's config parsed, with the Python seams installed.
 ExperimentConfig make_settings(const RunRequest& request);

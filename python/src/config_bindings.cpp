@@ -198,8 +198,9 @@ py::dict run_builtin(const RunRequest& request) {
 }  // namespace
 
 RunRequest make_run_request(const py::object& config, const py::object& policy, const py::object& k,
-                            const py::object& seed, const py::object& duration, const py::object& controller) {
-  RunRequest request{config_from(config), py::none(), controller};
+                            const py::object& seed, const py::object& duration, const py::object& controller,
+                            const py::object& link) {
+  RunRequest request{config_from(config), py::none(), controller, link};
   std::vector<std::pair<std::string, SweepValue>> overrides;
   if (py::isinstance<py::str>(policy)) {
     overrides.emplace_back("explorer.cohesion", policy.cast<std::string>());
@@ -221,6 +222,7 @@ ExperimentConfig make_settings(const RunRequest& request) {
   ExperimentConfig settings = parse_config(request.config.source);
   if (!request.policy.is_none()) settings.cohesion = CustomCohesion{make_python_cohesion(request.policy)};
   if (!request.controller.is_none()) settings.controller = make_python_controller_factory(request.controller);
+  if (!request.link.is_none()) settings.link = CustomLinkModel{make_python_link_factory(request.link)};
   return settings;
 }
 
@@ -298,7 +300,7 @@ lists every key.)doc")
   module.def(
       "_run_builtin",
       [](const py::object& config, const py::object& policy, const py::object& k, const py::object& seed,
-         const py::object& duration) { return run_builtin(make_run_request(config, policy, k, seed, duration, py::none())); },
+         const py::object& duration) { return run_builtin(make_run_request(config, policy, k, seed, duration, py::none(), py::none())); },
       py::arg("config"), py::arg("policy"), py::arg("k"), py::arg("seed"), py::arg("duration"));
   module.def("_sweep", &sweep, py::arg("config"), py::arg("db"), py::arg("jobs"), py::arg("arenas"), py::arg("progress"));
 }

@@ -334,7 +334,122 @@ class PythonControllerFactory final : public ControllerFactory {
   std::string name_;
 };
 
+// ---- link models ----------------------------------------------------------------------------
+
+class PythonLinkChannel final : public LinkChannel {
+ public:
+  PythonLinkChannel(std::string name, py::object model, std::size_t nodes)
+      : name_(std::move(name)), nodes_(nodes), model_(std::move(model)) {
+    if (!py::hasattr(model_, "delivery_probabilities") || !PyCallable_Check(model_.attr("delivery_probabilities").ptr())) {
+      throw py::type_error(fmt::format("link model '{}': the model object ({}) has no "
+                                       "delivery_probabilities(tick, sender, positions) method",
+                                       name_, type_name(model_)));
+    }
+    method_ = model_.attr("delivery_probabilities");
+    py::array_t<double> positions({static_cast<py::ssize_t>(nodes_), py::ssize_t{2}});
+    positions_data_ = positions.mutable_data();
+    make_read_only(positions);
+    positions_ = std::move(positions);
+  }
+  PythonLinkChannel(const PythonLinkChannel&) = delete;
+  PythonLinkChannel& operator=(const PythonLinkChannel&) = delete;
+  ~PythonLinkChannel() override { release_with_gil(positions_, method_, model_); }
+
+  void delivery_probabilities(Tick t, NodeId sender, std::span<const Vec2> positions, std::span<double> pdr) override {
+    const py::gil_scoped_acquire gil;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      positions_data_[2 * i] = positions[i].x;
+      positions_data_[2 * i + 1] = positions[i].y;
+    }
+    py::object result;
+    try {
+      result = method_(t.count(), sender.value(), positions_);
+    } catch (py::error_already_set& error) {
+      add_note(error, fmt::format("raised by link model '{}' for sender node{} at tick {}", name_, sender.value(), t.count()));
+      throw;
+    }
+    const auto row = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
+    if (!row) {
+      throw py::type_error(fmt::format("link model '{}' at tick {}: delivery_probabilities returned {}, not an array of "
+                                       "numbers",
+                                       name_, t.count(), type_name(result)));
+    }
+    if (row.ndim() != 1 || static_cast<std::size_t>(row.shape(0)) != pdr.size()) {
+      throw py::value_error(fmt::format("link model '{}' at tick {}: delivery_probabilities returned {} values in {} "
+                                        "dimension(s), expected one per node ({})",
+                                        name_, t.count(), row.size(), row.ndim(), pdr.size()));
+    }
+    const auto values = row.unchecked<1>();
+    for (std::size_t r = 0; r < pdr.size(); ++r) {
+      const double p = values(static_cast<py::ssize_t>(r));
+      if (r != sender.index() && !(p >= 0.0 && p <= 1.0)) {
+        throw py::value_error(fmt::format("link model '{}' at tick {}: the delivery probability from node{} to node{} "
+                                          "is {}, not in [0, 1]",
+                                          name_, t.count(), sender.value(), r, p));
+      }
+      pdr[r] = p;
+    }
+  }
+
+  [[nodiscard]] std::unique_ptr<LinkChannel> clone() const override {
+    const py::gil_scoped_acquire gil;
+    py::object copy;
+    try {
+      copy = py::module_::import("copy").attr("deepcopy")(model_);
+    } catch (py::error_already_set& error) {
+      add_note(error, fmt::format("Simulation.copy() deep-copies link model '{}' (copy.deepcopy), and that failed", name_));
+      throw;
+    }
+    return std::make_unique<PythonLinkChannel>(name_, std::move(copy), nodes_);
+  }
+
+ private:
+  std::string name_;
+  std::size_t nodes_;
+  py::object model_;
+  py::object method_;
+  py::object positions_;  ///< nodes x 2, read-only for Python, refilled before every call
+  double* positions_data_ = nullptr;
+};
+
+class PythonLinkFactory final : public LinkModelFactory {
+ public:
+  explicit PythonLinkFactory(const py::object& factory) : factory_(factory), name_(callback_name(factory)) {
+    if (!PyCallable_Check(factory_.ptr())) {
+      throw py::type_error(fmt::format("link must be a class or a callable that makes the link model of a run, not {}",
+                                       type_name(factory_)));
+    }
+  }
+  PythonLinkFactory(const PythonLinkFactory&) = delete;
+  PythonLinkFactory& operator=(const PythonLinkFactory&) = delete;
+  ~PythonLinkFactory() override { release_with_gil(factory_); }
+
+  [[nodiscard]] std::string describe() const override { return fmt::format("Python link model '{}'", name_); }
+
+  [[nodiscard]] std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment& environment) const override {
+    const py::gil_scoped_acquire gil;
+    const py::object context = py::module_::import("types").attr("SimpleNamespace")(
+        py::arg("seed") = environment.seed, py::arg("node_count") = environment.node_count);
+    py::object model;
+    try {
+      model = factory_(context);
+    } catch (py::error_already_set& error) {
+      add_note(error, fmt::format("raised while making link model '{}' for a run", name_));
+      throw;
+    }
+    return std::make_unique<PythonLinkChannel>(name_, std::move(model), environment.node_count);
+  }
+
+ private:
+  py::object factory_;
+  std::string name_;
+};
+
 }  // namespace
+
+std::shared_ptr<const LinkModelFactory> make_python_link_factory(const py::object& factory) {
+  return std::make_shared<const PythonLinkFactory>(factory);
+}
 
 std::shared_ptr<const CohesionFunction> make_python_cohesion(const py::object& policy) {
   return std::make_shared<const PythonCohesion>(policy);

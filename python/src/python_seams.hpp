@@ -17,6 +17,13 @@
 // (left, right, m/s), messages an iterable of (robot, buffer index or name, bytes), or None.
 // Simulation.copy() deep-copies the controller object (copy.deepcopy).
 //
+// Link model: a factory called once per run with a namespace (seed, node_count) returning an
+// object whose `delivery_probabilities(tick, sender, positions)` gives the delivery probability
+// (PDR) from `sender` to every node in this tick: N values in [0, 1] (the sender's own is not
+// read). `positions` is N x 2 (after this tick's motion), read-only and reused. The medium asks
+// once per transmission (about once a tick) and draws each receiver against the answer with its
+// own keyed uniforms, so a model equal to a built-in one gives the built-in's results exactly.
+//
 // A wrong return (type, shape, unknown robot or buffer, payload over 16 bytes) is a TypeError or
 // ValueError naming the callback, the robot and the tick; what the simulation cannot carry out
 // (wheel speed over the limit, empty payload, more than 16 messages) is a ConfigError from the
@@ -29,6 +36,7 @@
 #include "bindings.hpp"
 #include "mcswarm/app/cohesion_policy.hpp"
 #include "mcswarm/app/controller.hpp"
+#include "mcswarm/radio/link_model.hpp"
 
 namespace mcswarm::python {
 
@@ -37,5 +45,8 @@ std::shared_ptr<const CohesionFunction> make_python_cohesion(const py::object& p
 
 /// The controller factory for a Python factory (a class or callable taking a ControllerContext).
 std::shared_ptr<const ControllerFactory> make_python_controller_factory(const py::object& factory);
+
+/// The link-model factory for a Python factory (a class or callable taking a context namespace).
+std::shared_ptr<const LinkModelFactory> make_python_link_factory(const py::object& factory);
 
 }  // namespace mcswarm::python

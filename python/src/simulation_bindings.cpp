@@ -141,16 +141,17 @@ py::object sample_dict(const SecondSample& sample) {
 void bind_simulation(py::module_& module) {
   py::class_<PySimulation>(module, "Simulation", R"doc(One run, step by step.
 
-Simulation(config=None, *, seed=None, k=None, duration=None, policy=None, controller=None) takes the
+Simulation(config=None, *, seed=None, k=None, duration=None, policy=None, controller=None, link=None) takes the
 same arguments as mcswarm.run. step(ticks=1) advances it (10 ms per tick) with the GIL released;
 poses, map(i) are read-only numpy views into its state; copy() branches it.)doc")
       .def(py::init([](const py::object& config, const py::object& seed, const py::object& k, const py::object& duration,
-                       const py::object& policy, const py::object& controller) {
-             const RunRequest request = make_run_request(config, policy, k, seed, duration, controller);
+                       const py::object& policy, const py::object& controller, const py::object& link) {
+             const RunRequest request = make_run_request(config, policy, k, seed, duration, controller, link);
              return PySimulation(Simulation(make_settings(request)));
            }),
            py::arg("config") = py::none(), py::kw_only(), py::arg("seed") = py::none(), py::arg("k") = py::none(),
-           py::arg("duration") = py::none(), py::arg("policy") = py::none(), py::arg("controller") = py::none())
+           py::arg("duration") = py::none(), py::arg("policy") = py::none(), py::arg("controller") = py::none(),
+           py::arg("link") = py::none())
       .def("step", &PySimulation::step, py::arg("ticks") = 1,
            "Advances the run by `ticks` ticks (10 ms each), then the observers due; the GIL is released meanwhile.")
       .def("run", &PySimulation::run, "Steps to the end of the configured duration.")
