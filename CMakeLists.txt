@@ -39,7 +39,7 @@ endif()
 # The Python module `mcswarm` (python/, docs/python.md): on when Debian's python3 and pybind11 are
 # found, so that the normal build and `make test` include it.
 include(cmake/mcswarm_python.cmake)
-if(MCSWARM_PYTHON)
+if(MCSWARM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 if(MCSWARM_BUILD_BENCH)
