@@ -173,3 +173,18 @@ def test_run_with_observers_passes_them_the_simulation():
     frame = mcswarm.run(seed=1, duration=5, observers=[lambda sim: ticks.append(sim.tick), (lambda sim: None, 7)])
     assert ticks == [100, 200, 300, 400, 500]
     assert frame.equals(mcswarm.run(seed=1, duration=5))
+
+
+def test_ctrl_c_stops_a_long_step_at_a_whole_tick_and_the_run_can_go_on():
+    import _thread
+
+    simulation = mcswarm.Simulation(seed=8, duration=1200)
+    simulation.step(100)
+    timer = threading.Timer(0.05, _thread.interrupt_main)  # what Ctrl-C does: SIGINT's handler runs
+    with pytest.raises(KeyboardInterrupt):
+        timer.start()
+        simulation.step(120000 - 100)
+    timer.join()
+    assert 100 <= simulation.tick < 120000 and simulation.tick % 100 == 0
+    simulation.run()  # not an error: the state is at a whole tick
+    assert simulation.series().equals(mcswarm.run(seed=8))
