@@ -54,7 +54,7 @@ struct PolicyContext {
 class PythonCohesion final : public CohesionFunction {
  public:
   explicit PythonCohesion(const py::object& policy)
-      : policy_(policy), weight_(py::hasattr(policy, "weight") ? policy.attr("weight") : policy),
+      : weight_(py::hasattr(policy, "weight") ? policy.attr("weight") : policy),
         name_(callback_name(policy)) {
     if (!PyCallable_Check(weight_.ptr())) {
       throw py::type_error(fmt::format("a cohesion policy must have a weight(ctx) method or be callable, and {} is neither",
@@ -63,7 +63,7 @@ class PythonCohesion final : public CohesionFunction {
   }
   PythonCohesion(const PythonCohesion&) = delete;
   PythonCohesion& operator=(const PythonCohesion&) = delete;
-  ~PythonCohesion() override { release_with_gil(weight_, policy_); }
+  ~PythonCohesion() override { release_with_gil(weight_); }
 
   [[nodiscard]] std::string name() const override { return name_; }
 
@@ -101,8 +101,7 @@ class PythonCohesion final : public CohesionFunction {
   }
 
  private:
-  py::object policy_;
-  py::object weight_;
+  py::object weight_;  ///< the policy's bound weight method (which keeps the policy alive), or the callable
   std::string name_;
 };
 
