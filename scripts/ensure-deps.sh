@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
   chromium
+  python3-dev pybind11-dev python3-pybind11 python3-pandas python3-pytest
+  python3-pip python3-setuptools python3-wheel
 )
 # node and npm: Debian's nodejs and npm packages, unless a node (with npm) is installed already.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
