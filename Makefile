@@ -6,7 +6,7 @@ BUILD_DIR := build/$(PRESET)
 MCSWARM := $(BUILD_DIR)/apps/mcswarm/mcswarm
 RESULTS ?= results
 
-.PHONY: all deps configure build test reproduce bench test-asan clean
+.PHONY: all deps configure build test reproduce bench test-asan test-clang clean
 
 all: build
 
@@ -33,6 +33,11 @@ bench: build
 
 test-asan:
 	$(MAKE) test PRESET=asan
+
+# The library and tests built with clang instead of g++: the same tests, known answers and
+# series digests must pass, i.e. the results do not depend on the compiler (docs/determinism.md).
+test-clang:
+	$(MAKE) test PRESET=clang
 
 clean:
 	rm -rf build

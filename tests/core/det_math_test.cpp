@@ -6,13 +6,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "mcswarm/core/random.hpp"
@@ -354,6 +360,94 @@ TEST(DetMathKnownAnswers, Atan2AndHypot) {
     EXPECT_EQ(bits(angle), c.atan2) << std::hexfloat << c.y << ", " << c.x;
     EXPECT_EQ(bits(length), c.hypot) << std::hexfloat << c.y << ", " << c.x;
   }
+}
+
+// --- Use -----------------------------------------------------------------------------------------
+
+/// Calls of the C library's functions whose results are not exactly specified, in `code` (comments
+/// already removed): `std::sin(`, `sin(`, `::sinf(` and so on, but not `dmath::sin...`, members
+/// or other identifiers ending in such a name.
+std::vector<std::string> inexact_libm_calls(const std::string& code) {
+  static const std::vector<std::string> kNames = {
+      "sin",  "cos",   "tan",  "asin",  "acos",  "atan", "atan2", "sinh", "cosh",   "tanh",  "asinh",  "acosh",
+      "atanh", "exp",  "exp2", "expm1", "log",   "log2", "log10", "log1p", "pow",   "cbrt",  "hypot",  "erf",
+      "erfc", "tgamma", "lgamma", "sincos"};
+  std::vector<std::string> found;
+  const auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; };
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    if (!std::isalpha(static_cast<unsigned char>(code[i])) || (i > 0 && is_word(code[i - 1]))) continue;
+    std::size_t end = i;
+    while (end < code.size() && is_word(code[end])) ++end;
+    std::string name = code.substr(i, end - i);
+    std::size_t after = end;
+    while (after < code.size() && code[after] == ' ') ++after;
+    if (after >= code.size() || code[after] != '(') continue;
+    std::string base = name;
+    if (std::find(kNames.begin(), kNames.end(), base) == kNames.end() && base.size() > 1 &&
+        (base.back() == 'f' || base.back() == 'l'))
+      base.pop_back();
+    if (std::find(kNames.begin(), kNames.end(), base) == kNames.end()) continue;
+    // Qualified: only std:: and the global :: count; a member (.x, ->x) or another namespace does not.
+    const std::string before = code.substr(i >= 7 ? i - 7 : 0, i >= 7 ? 7 : i);
+    const bool std_call = before.size() >= 5 && before.substr(before.size() - 5) == "std::";
+    const bool member = i > 0 && (code[i - 1] == '.' || code[i - 1] == '>');
+    const bool other_namespace = !std_call && i >= 2 && code[i - 1] == ':' && code[i - 2] == ':' &&
+                                 i >= 3 && is_word(code[i - 3]);
+    if (member || other_namespace) continue;
+    found.push_back(name);
+  }
+  return found;
+}
+
+/// `text` without // and /* */ comments and without string literals.
+std::string code_only(const std::string& text) {
+  std::string code;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 2, "//") == 0) {
+      while (i < text.size() && text[i] != '\n') ++i;
+      code += '\n';
+    } else if (text.compare(i, 2, "/*") == 0) {
+      const std::size_t close = text.find("*/", i + 2);
+      i = close == std::string::npos ? text.size() : close + 1;
+    } else if (text[i] == '"') {
+      for (++i; i < text.size() && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+      code += "\"\"";
+    } else {
+      code += text[i];
+    }
+  }
+  return code;
+}
+
+TEST(DetMathUse, TheScannerFindsLibmCalls) {
+  EXPECT_EQ(inexact_libm_calls("x = std::atan2(y, x); z = sinf(a) + ::cos (b);"),
+            (std::vector<std::string>{"atan2", "sinf", "cos"}));
+  EXPECT_TRUE(inexact_libm_calls("dmath::sincos(a).cos; v.sin(); p->exp(1); cos_sign(1); expected(2); std::sqrt(4);")
+                  .empty());
+  EXPECT_EQ(code_only("a; // std::sin(x)\nb /* cos(y) */ \"exp(1)\" c"), "a; \nb  \"\" c");
+}
+
+TEST(DetMathUse, NoInexactLibmFunctionInTheSimulationOrItsOutputs) {
+  // Everything the program computes goes through det_math.hpp; only exactly specified functions
+  // (sqrt, fabs, floor, ceil, round, lround, remainder, fmod, copysign, nextafter, ldexp, ilogb)
+  // may come from the C library. The tests and benchmarks compare against libm, so they may use it.
+  std::vector<std::string> offenders;
+  for (const char* top : {"src", "apps", "examples"}) {
+    const std::filesystem::path root = std::filesystem::path(MCSWARM_SOURCE_DIR) / top;
+    if (!std::filesystem::exists(root)) continue;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+      const auto extension = entry.path().extension();
+      if (!entry.is_regular_file() || (extension != ".cpp" && extension != ".hpp" && extension != ".h")) continue;
+      if (entry.path().stem() == "det_math") continue;  // where the replacements are defined
+      std::ifstream in(entry.path());
+      std::stringstream text;
+      text << in.rdbuf();
+      for (const std::string& call : inexact_libm_calls(code_only(text.str())))
+        offenders.push_back(std::filesystem::relative(entry.path(), MCSWARM_SOURCE_DIR).string() + ": " + call);
+    }
+  }
+  EXPECT_TRUE(offenders.empty()) << "use core/det_math.hpp instead of:\n" << ::testing::PrintToString(offenders);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/det_math.hpp"
 #include "mcswarm/core/error.hpp"
 
 namespace mcswarm {
@@ -106,7 +107,7 @@ void ExplorerController::mark_occupied_from_ranges(const Perception& in, CellInd
   for (std::size_t i = 0; i < kRangefinderCount; ++i) {
     const double range = in.ranges[i];
     if (!(range < settings_.obstacle_range)) continue;
-    if (!cos_sin_yaw) cos_sin_yaw = Vec2{std::cos(in.pose.yaw), std::sin(in.pose.yaw)};
+    if (!cos_sin_yaw) cos_sin_yaw = unit_vector(in.pose.yaw);
     // The reference measures from the body centre along the (not quite unit) mount direction,
     // leaving out the ~3.5 cm from the centre to the sensor, so the estimate falls short of the
     // surface; copied as is.
@@ -166,7 +167,7 @@ WheelCommand ExplorerController::steer(const Pose& pose) const {
     // error and zero when the goal is behind. It only ever limits the speed while dwelling. (Only
     // worked out here: a robot spinning on the spot does not need its cosine.)
     const double forward = std::fabs(error) < std::numbers::pi / 2
-                               ? std::cos(error) * euclidean_distance(cell_centre(goal_), pose.position) / horizon
+                               ? dmath::sincos(error).cos * euclidean_distance(cell_centre(goal_), pose.position) / horizon
                                : 0.0;
     const double linear = std::min(forward, cap - std::fabs(turn));
     wheels = {linear + turn, linear - turn};

@@ -51,7 +51,7 @@ TargetChoice choose_target(const TargetInputs& in) {
     const auto count = static_cast<double>(others.size());
     centroid = {sum.x / count, sum.y / count};
   }
-  const Vec2 heading{std::cos(in.pose.yaw), std::sin(in.pose.yaw)};
+  const Vec2 heading = unit_vector(in.pose.yaw);
 
   // Only robots whose target is within reach of the separation table from some candidate matter;
   // the candidates are at most one cell from the goal. Skipping the rest keeps the summation order.

@@ -1,11 +1,14 @@
 // Plane geometry for a flat arena: vectors, poses and angles.
 //
 // Everything is 2-D (the reference's z is always 0). Angles are radians, counter-clockwise from +x;
-// lengths are metres. These are plain value types with no invariants beyond finiteness.
+// lengths are metres. These are plain value types with no invariants beyond finiteness. Lengths,
+// angles and rotations use the project's deterministic functions (det_math.hpp), never libm's.
 #pragma once
 
 #include <cmath>
 #include <numbers>
+
+#include "mcswarm/core/det_math.hpp"
 
 namespace mcswarm {
 
@@ -40,17 +43,19 @@ constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 /// z component of the 3-D cross product: positive when b is counter-clockwise of a.
 constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 constexpr double squared_norm(Vec2 a) { return dot(a, a); }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+inline double norm(Vec2 a) { return dmath::hypot(a.x, a.y); }
 inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
 /// Angle of a vector, (-pi, pi].
-inline double angle_of(Vec2 a) { return std::atan2(a.y, a.x); }
+inline double angle_of(Vec2 a) { return dmath::atan2(a.y, a.x); }
 /// Unit vector at angle `radians`.
-inline Vec2 unit_vector(double radians) { return {std::cos(radians), std::sin(radians)}; }
+inline Vec2 unit_vector(double radians) {
+  const dmath::SinCos turn = dmath::sincos(radians);
+  return {turn.cos, turn.sin};
+}
 /// `a` turned counter-clockwise by `radians`.
 inline Vec2 rotated(Vec2 a, double radians) {
-  const double c = std::cos(radians);
-  const double s = std::sin(radians);
-  return {c * a.x - s * a.y, s * a.x + c * a.y};
+  const dmath::SinCos turn = dmath::sincos(radians);
+  return {turn.cos * a.x - turn.sin * a.y, turn.sin * a.x + turn.cos * a.y};
 }
 /// `a` turned by the angle whose cosine and sine are given (avoids recomputing them in loops).
 constexpr Vec2 rotated(Vec2 a, double cos_angle, double sin_angle) {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/det_math.hpp"
 
 namespace mcswarm {
 
@@ -39,8 +40,9 @@ RangeReadings cast_all(const PiPuckSpec& spec, const UnitDirections& units, cons
                        std::span<const BodyState> bodies, std::size_t self, SmallIndexSet shapes,
                        SmallIndexSet robots) {
   const Pose pose = bodies[self].pose;
-  const double c = std::cos(pose.yaw);
-  const double s = std::sin(pose.yaw);
+  const dmath::SinCos turn = dmath::sincos(pose.yaw);
+  const double c = turn.cos;
+  const double s = turn.sin;
   RangeReadings readings;
   for (std::size_t k = 0; k < kRangefinderCount; ++k) {
     const Vec2 origin = pose.position + rotated(spec.rangefinders[k].origin, c, s);
