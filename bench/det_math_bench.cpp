@@ -6,6 +6,12 @@
 //   *Latency     1024 calls where each argument depends on the previous result (as in a chain of
 //                steering arithmetic), so nothing overlaps.
 // Items are calls: compare items_per_second of the dmath and the libm rows.
+//
+// Measured at commit 1a81a84 (2-core AMD EPYC VM, Debian 12, g++ 12, glibc 2.36, medians of 10
+// interleaved repetitions, CPU time), dmath against glibc:
+//   sincos  1.50x the throughput, 1.17x faster in latency
+//   atan2   1.46x, 1.07x
+//   hypot   1.39x, 2.04x
 #include <benchmark/benchmark.h>
 
 #include <array>
