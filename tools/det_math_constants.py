@@ -29,7 +29,7 @@ mp.prec = 200
 
 def hexd(x):
     """x rounded to the nearest double, as a C++ hexadecimal literal."""
-    return float(x).hex().replace("0x1.", "0x1.").replace("+", "")
+    return float(x).hex().replace("+", "")
 
 
 def to_double(x):
@@ -174,7 +174,6 @@ def main():
     print(f"P1 = {hexd(P1)}  P2 = {hexd(P2)}  P3 = {hexd(P3)}")
     print(f"PIO2_HI = {hexd(PIO2_HI)}  PIO2_LO = {hexd(PIO2_LO)}  TWO_OVER_PI = {hexd(TWO_OVER_PI)}")
     print(f"PI_HI = {hexd(mp.pi)}  PI_LO = {hexd(mp.pi - to_double(mp.pi))}")
-    print(f"PIO4 (rounded down) = {hexd(mpmath.mpf(float(mp.pi / 4)))}")
 
     words = two_over_pi_words(20)
     print("// --- 2/pi, 64 fraction bits per word ---")
