@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace mcswarm {
@@ -46,6 +47,13 @@ template <class... Args>
 template <class... Args>
 [[noreturn]] void fail_runtime(fmt::format_string<Args...> format, Args&&... args) {
   throw Error(fmt::format(format, std::forward<Args>(args)...), ErrorKind::kRuntime);
+}
+
+/// User text as a message quotes it: at most `max_length` characters; longer text is cut and marked
+/// with its length ("a.a.a.a... (80001 characters)"), so that a huge input gives a short message.
+[[nodiscard]] inline std::string abbreviated(std::string_view text, std::size_t max_length = 100) {
+  if (text.size() <= max_length) return std::string(text);
+  return fmt::format("{}... ({} characters)", text.substr(0, max_length), text.size());
 }
 
 }  // namespace mcswarm

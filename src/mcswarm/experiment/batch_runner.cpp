@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "mcswarm/core/cpu_count.hpp"
 #include "mcswarm/core/error.hpp"
 
 namespace mcswarm {
@@ -29,7 +30,7 @@ std::string current_exception_message() {
 
 unsigned resolve_jobs(unsigned jobs) {
   if (jobs > 0) return jobs;
-  return std::max(1u, std::thread::hardware_concurrency());
+  return available_cpus();
 }
 
 BatchOutcome run_batch(const std::vector<RunSpec>& specs, const BatchOptions& options, const RunFunction& run,

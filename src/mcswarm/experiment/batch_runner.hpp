@@ -25,7 +25,7 @@
 namespace mcswarm {
 
 struct BatchOptions {
-  unsigned jobs = 0;                          ///< worker threads; 0: one per core (hardware_concurrency)
+  unsigned jobs = 0;                          ///< worker threads; 0: one per usable CPU (core/cpu_count.hpp)
   const std::atomic<bool>* cancel = nullptr;  ///< optional; when true, no further run starts
 };
 
@@ -41,7 +41,7 @@ struct BatchOutcome {
   bool cancelled = false;    ///< stopped by the cancel flag before every spec ran
 };
 
-/// The number of worker threads `jobs` means: itself, or one per core (at least 1) for 0.
+/// The number of worker threads `jobs` means: itself, or one per usable CPU (at least 1) for 0.
 [[nodiscard]] unsigned resolve_jobs(unsigned jobs);
 
 /// Runs every spec of `specs` (unless cancelled), passing each record to `sink` and counting it in

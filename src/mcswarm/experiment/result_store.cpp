@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -14,6 +13,7 @@
 #include <utility>
 
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 
 namespace mcswarm {
 namespace {
@@ -275,26 +275,6 @@ std::string csv_field(std::string_view text) {
 }
 
 // Writes `content` to `path` through a temporary file, so a reader never sees half a file.
-class CsvFile {
- public:
-  explicit CsvFile(std::filesystem::path path) : path_(std::move(path)), temporary_(path_.string() + ".tmp") {
-    out_.open(temporary_, std::ios::binary | std::ios::trunc);
-    if (!out_) fail("{}: cannot open for writing", temporary_.string());
-  }
-  void write(const fmt::memory_buffer& buffer) {
-    out_.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  }
-  void commit() {
-    out_.close();
-    if (!out_) fail("{}: write failed", temporary_.string());
-    std::filesystem::rename(temporary_, path_);
-  }
-
- private:
-  std::filesystem::path path_;
-  std::filesystem::path temporary_;
-  std::ofstream out_;
-};
 
 }  // namespace
 
@@ -557,7 +537,7 @@ std::vector<SecondSample> ResultStore::load_series(std::size_t run_id) const {
 }
 
 void ResultStore::export_csv(const std::filesystem::path& dir) const {
-  std::filesystem::create_directories(dir);
+  prepare_output_directory(dir, "export folder");
 
   // runs.csv: the swept key paths in the order they first appear (the axis order of the sweep).
   const std::vector<StoredRun> runs = load_runs();
@@ -566,7 +546,7 @@ void ResultStore::export_csv(const std::filesystem::path& dir) const {
     for (const Assignment& assignment : run.spec.assignments)
       if (std::find(keys.begin(), keys.end(), assignment.key) == keys.end()) keys.push_back(assignment.key);
   {
-    CsvFile file(dir / "runs.csv");
+    OutputFile file(dir / "runs.csv", "export file");
     fmt::memory_buffer out;
     fmt::format_to(std::back_inserter(out), "run_id,policy,k,seed");
     for (const std::string& key : keys) fmt::format_to(std::back_inserter(out), ",{}", csv_field(key));
@@ -579,12 +559,12 @@ void ResultStore::export_csv(const std::filesystem::path& dir) const {
       }
       out.push_back('\n');
     }
-    file.write(out);
+    file.write({out.data(), out.size()});
     file.commit();
   }
 
   // series.csv: streamed in primary-key order, which is (run_id, time_s).
-  CsvFile file(dir / "series.csv");
+  OutputFile file(dir / "series.csv", "export file");
   fmt::memory_buffer out;
   // The metric columns are written as `mcswarm run` writes them (sim/metrics.hpp).
   fmt::format_to(std::back_inserter(out), "run_id,{}\n", metric_csv_header());
@@ -595,11 +575,11 @@ void ResultStore::export_csv(const std::filesystem::path& dir) const {
     fmt::format_to(std::back_inserter(out), "{},{}\n", select.column_int64(0),
                    metric_csv_fields(read_sample(select, 1)));
     if (out.size() > (1U << 20)) {
-      file.write(out);
+      file.write({out.data(), out.size()});
       out.clear();
     }
   }
-  file.write(out);
+  file.write({out.data(), out.size()});
   file.commit();
 }
 

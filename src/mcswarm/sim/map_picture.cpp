@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
+#include <iterator>
 
-#include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/world/arena_svg.hpp"
 #include "mcswarm/world/svg.hpp"
 
@@ -77,13 +77,12 @@ std::string map_svg(const Arena& arena, const ExplorationMap& map, std::span<con
 }
 
 void write_map_csv(const std::filesystem::path& path, const ExplorationMap& map) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) fail("cannot write map file '{}'", path.string());
-  out << "cx,cy,status\n";
+  fmt::memory_buffer text;
+  fmt::format_to(std::back_inserter(text), "cx,cy,status\n");
   for (int cx = 0; cx < kGridSize; ++cx) {
-    for (int cy = 0; cy < kGridSize; ++cy) out << fmt::format("{},{},{}\n", cx, cy, to_string(map.status({cx, cy})));
+    for (int cy = 0; cy < kGridSize; ++cy) fmt::format_to(std::back_inserter(text), "{},{},{}\n", cx, cy, to_string(map.status({cx, cy})));
   }
-  if (!out) fail("error while writing map file '{}'", path.string());
+  write_file_atomically(path, {text.data(), text.size()}, "map file");
 }
 
 }  // namespace mcswarm

@@ -2,15 +2,13 @@
 // thousand pixels, no trailing zeros), so the same drawing calls always give the same bytes.
 #include "mcswarm/world/svg.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 
 #include <fmt/format.h>
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 
 namespace mcswarm {
 namespace {
@@ -161,11 +159,7 @@ std::string SvgCanvas::str() const {
 void SvgCanvas::write(const std::filesystem::path& path) const { write_svg_file(path, str()); }
 
 void write_svg_file(const std::filesystem::path& path, std::string_view document) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail("cannot open SVG file {} for writing: {}", path.string(), std::strerror(errno));
-  out << document;
-  out.close();
-  if (!out) fail("cannot write SVG file {}: {}", path.string(), std::strerror(errno));
+  write_file_atomically(path, document, "SVG file");
 }
 
 }  // namespace mcswarm

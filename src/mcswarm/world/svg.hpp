@@ -90,8 +90,8 @@ class SvgCanvas {
   std::string body_;
 };
 
-/// Writes an SVG document (from SvgCanvas::str or arena_svg) to `path`, replacing the file; throws
-/// mcswarm::Error naming the path if it cannot be written.
+/// Writes an SVG document (from SvgCanvas::str or arena_svg) to `path`, replacing the file as a
+/// whole (core/output_file.hpp); throws mcswarm::Error naming the path if it cannot be written.
 void write_svg_file(const std::filesystem::path& path, std::string_view document);
 
 }  // namespace mcswarm
