@@ -1,0 +1,23 @@
+// The key table: every config key, declared once (config_keys.cpp); the limits its ranges use are
+// in config_limits.hpp.
+//
+// Internal to the config implementation.
+#pragma once
+
+#include "mcswarm/experiment/config.hpp"
+#include "mcswarm/experiment/config_limits.hpp"
+#include "mcswarm/experiment/config_schema.hpp"
+
+namespace mcswarm {
+
+/// The root of the key table: [experiment], [arena], [radio.link], [radio.mac], [explorer], [sweep].
+const config_schema::Members<ExperimentConfig>& config_schema_root();
+
+/// The root without [sweep]: what the effective config of one run consists of.
+const config_schema::Members<ExperimentConfig>& run_schema();
+
+/// The checks that involve several keys (robots inside the walls, slot table against robots, ...),
+/// run after every key has been read; errors are located at the keys they name.
+void check_settings(const ExperimentConfig& config, const ConfigDocument& document);
+
+}  // namespace mcswarm

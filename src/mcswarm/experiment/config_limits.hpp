@@ -1,0 +1,53 @@
+// The limits on what a config can ask for, each one named constant used by the key table
+// (config_keys.cpp), the reader (toml_reader.hpp) and the docs.
+//
+// They keep every request of a config bounded before anything is allocated: the memory a run
+// reserves from its config is bounded by the scene's distance grid at kMaxArenaHalfExtent (about
+// 32 MB: (2 x 50 m / 5 cm)^2 cells of 8 bytes) and the per-second series at kMaxDurationSeconds
+// (64 MB); the loops of the arena generator by the counts and retries; a config is at most
+// kMaxConfigBytes and kMaxConfigNesting deep, and a sweep has at most kMaxSweepRuns runs. (What
+// grows during a run, the MAC queues, grows with what the robots send.) The docs and the errors
+// print the limits; raising one is changing it here and checking what it bounds.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "mcswarm/radio/mixed_criticality_mac.hpp"
+#include "mcswarm/world/raycast.hpp"
+
+namespace mcswarm {
+
+/// The largest config text read: far above any real config (the paper's whole config is 5 kB).
+inline constexpr std::size_t kMaxConfigBytes = 1 << 20;
+/// The deepest nesting of tables and arrays in a config or a --set value (real configs use 4).
+inline constexpr std::size_t kMaxConfigNesting = 32;
+/// Robots per run (arena.robot_count): the mixed-criticality MAC's ack sets are 64-bit sets.
+inline constexpr int kMaxRobots = 64;
+static_assert(static_cast<std::size_t>(kMaxRobots) <= kMaxMixedCriticalityNodes);
+/// Simulated seconds per run: the per-second series is reserved up front (64 bytes per second).
+inline constexpr std::int64_t kMaxDurationSeconds = 1'000'000;
+/// Any key counted in ticks (10 ms), so that tick arithmetic stays far from overflow.
+inline constexpr double kMaxTickCount = 1e12;
+/// Half the arena's side, m: the static scene's 5 cm distance grid covers the arena (32 MB at
+/// 50 m, 0.1 MB for the paper's 3 m). The explorers' map covers +-3.05 m, the paper's arena.
+inline constexpr double kMaxArenaHalfExtent = 50.0;
+/// The largest obstacle side or radius, m.
+inline constexpr double kMaxObstacleSize = 10.0;
+/// The thickest wall, m.
+inline constexpr double kMaxWallThickness = 1.0;
+/// Obstacles per arena (the total of the groups' max_count): the static scene holds at most
+/// StaticScene::kMaxShapes shapes, four of which are the walls.
+inline constexpr int kMaxObstacles = static_cast<int>(StaticScene::kMaxShapes) - 4;
+/// Placement retries of a robot and redraws of an obstacle; each retry checks every placed one.
+inline constexpr int kMaxPlacementRetries = 10'000;
+/// MAC buffers (buffer ids are 8 bits).
+inline constexpr std::size_t kMaxBuffers = 255;
+/// Extra copies per message of the naive broadcast MAC.
+inline constexpr std::int64_t kMaxRepeats = 1000;
+/// Axes of one sweep.
+inline constexpr std::size_t kMaxSweepAxes = 16;
+/// Runs of one sweep (the product of the axes' sizes); the paper's study has 1600.
+inline constexpr std::size_t kMaxSweepRuns = 1'000'000;
+
+}  // namespace mcswarm
