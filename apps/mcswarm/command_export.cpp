@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/experiment/result_store.hpp"
 
 namespace mcswarm::cli {
@@ -24,6 +25,7 @@ void add_export_command(CLI::App& app) {
   command->add_option("--csv", options->directory, "Folder to write runs.csv and series.csv into (created)")
       ->required();
   command->callback([options] {
+    prepare_output_directory(options->directory, "--csv folder");
     const ResultStore store = ResultStore::open_existing(options->database);
     store.export_csv(options->directory);
     fmt::print("wrote {}/runs.csv and {}/series.csv ({} runs)\n", options->directory, options->directory,

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "command.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "plot_script.hpp"
 
 namespace mcswarm::cli {
@@ -29,6 +30,7 @@ void add_plot_command(CLI::App& app) {
                       "writes them")
       ->check(CLI::ExistingDirectory);
   command->callback([options] {
+    prepare_output_directory(options->out, "--out folder");
     std::optional<std::filesystem::path> maps;
     if (options->maps) maps = *options->maps;
     run_plot_script(options->database, options->out, maps);

@@ -4,7 +4,7 @@
 // this file only checks that the flags fit together and prints the report.
 #include <cmath>
 #include <cstdint>
-#include <fstream>
+#include <sstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,7 +13,9 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "config_options.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/experiment/radio_experiment.hpp"
 
 namespace mcswarm::cli {
@@ -158,13 +160,13 @@ RadioExperimentConfig make_config(const RadioOptions& o) {
 
 void run_radio(const RadioOptions& options) {
   const RadioExperimentConfig config = make_config(options);
+  if (!options.csv_path.empty()) prepare_output_file(options.csv_path, "--csv file");
   const RadioExperimentReport report = run_radio_experiment(config);
   fmt::print("{}", format_radio_report(report));
   if (!options.csv_path.empty()) {
-    std::ofstream out(options.csv_path, std::ios::binary);
-    if (!out) fail("cannot write --csv file '{}'", options.csv_path);
-    write_radio_report_csv(report, out);
-    if (!out) fail("error while writing --csv file '{}'", options.csv_path);
+    std::ostringstream csv;
+    write_radio_report_csv(report, csv);
+    write_file_atomically(options.csv_path, csv.str(), "--csv file");
     fmt::print("\nwrote the per-buffer numbers to {}\n", options.csv_path);
   }
 }
@@ -204,11 +206,11 @@ void add_radio_command(CLI::App& app) {
                          ->group(nodes_group);
   o->spacing_option = command->add_option("--spacing", o->spacing, "line: distance between neighbours (m)")
                           ->capture_default_str()
-                          ->check(CLI::PositiveNumber)
+                          ->check(positive_number())
                           ->group(nodes_group);
   o->radius_option = command->add_option("--radius", o->radius, "circle: radius (m)")
                          ->capture_default_str()
-                         ->check(CLI::PositiveNumber)
+                         ->check(positive_number())
                          ->group(nodes_group);
   command->add_option("--positions", o->positions_file,
                       "CSV file with one 'x,y' (m) per node and line; '#' comments, blank lines and a first line "
@@ -226,12 +228,12 @@ void add_radio_command(CLI::App& app) {
       ->group(link_group);
   o->k_option = command->add_option("--k", o->k, "paper: fall-off k (1/m); the paper sweeps 1/8, 1/4, 1/2, 1")
                     ->capture_default_str()
-                    ->check(CLI::PositiveNumber)
+                    ->check(positive_number())
                     ->group(link_group);
   o->dropoff_option = command->add_option("--dropoff-factor", o->dropoff_factor,
                                           "paper: F = 1/k (m), the reference's dropoffFactor; the PDR halves at d0 + F")
                           ->capture_default_str()
-                          ->check(CLI::PositiveNumber)
+                          ->check(positive_number())
                           ->excludes(o->k_option)
                           ->group(link_group);
   o->pdr_max_option = command->add_option("--pdr-max", o->pdr_max, "paper: PDR up to d0, in (0, 1]")
@@ -240,11 +242,11 @@ void add_radio_command(CLI::App& app) {
                           ->group(link_group);
   o->d0_option = command->add_option("--d0", o->d0, "paper: distance where the fall-off starts (m)")
                      ->capture_default_str()
-                     ->check(CLI::NonNegativeNumber)
+                     ->check(non_negative_number())
                      ->group(link_group);
   o->range_option = command->add_option("--range", o->range, "unit-disc: range (m)")
                         ->capture_default_str()
-                        ->check(CLI::NonNegativeNumber)
+                        ->check(non_negative_number())
                         ->group(link_group);
   o->pdr_option = command->add_option("--pdr", o->pdr, "unit-disc: PDR inside the range, in (0, 1]")
                       ->capture_default_str()
@@ -261,11 +263,11 @@ void add_radio_command(CLI::App& app) {
   o->threshold_a_option = command->add_option("--threshold-a", o->threshold_a,
                                               "mixed-criticality: switch to HI when failed > a + b * busy")
                               ->capture_default_str()
-                              ->check(CLI::NonNegativeNumber)
+                              ->check(non_negative_number())
                               ->group(mac_group);
   o->threshold_b_option = command->add_option("--threshold-b", o->threshold_b, "mixed-criticality: b of the threshold")
                               ->capture_default_str()
-                              ->check(CLI::NonNegativeNumber)
+                              ->check(non_negative_number())
                               ->group(mac_group);
   o->expiry_option = command->add_option("--expiry", o->expiry,
                                          "mixed-criticality: when TTLs apply: hi-only (the reference code) or always "

@@ -6,13 +6,13 @@
 //   <out>/figures/         the figures (PNG, PDF) and coverage_table.{md,csv}
 #include <fmt/format.h>
 
-#include <fstream>
 #include <memory>
 
 #include "arena_json.hpp"
 #include "command.hpp"
 #include "config_options.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/experiment/map_snapshots.hpp"
 #include "mcswarm/experiment/result_store.hpp"
 #include "plot_script.hpp"
@@ -28,16 +28,12 @@ struct ReproduceOptions {
 };
 
 void write_arena_json(const std::filesystem::path& path, const Arena& arena) {
-  std::ofstream file(path, std::ios::binary);
-  file << arena_to_json(arena).dump(1) << '\n';
-  if (!file) fail("cannot write '{}'", path.string());
+  write_file_atomically(path, arena_to_json(arena).dump(1) + '\n', "arena file");
 }
 
 void reproduce(const ReproduceOptions& options) {
   const std::filesystem::path out = options.out;
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  if (error) fail("cannot create the results folder '{}': {}", out.string(), error.message());
+  prepare_output_directory(out, "--out folder");
   const ConfigSource source = options.config.source();
   const std::string database = (out / "results.sqlite").string();
 

@@ -2,12 +2,14 @@
 // summary, and optionally a snapshot of one robot's map.
 #include <fmt/format.h>
 
-#include <fstream>
+#include <cmath>
+#include <limits>
 #include <memory>
 
 #include "command.hpp"
 #include "config_options.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/experiment/run.hpp"
 #include "mcswarm/sim/map_picture.hpp"
 #include "mcswarm/world/svg.hpp"
@@ -21,25 +23,24 @@ struct RunOptions {
   std::optional<double> snapshot_s;
   std::string snapshot_svg;
   std::string snapshot_csv;
-  std::size_t robot = 0;
+  std::int64_t robot = 0;
   bool quiet = false;
 };
 
 void write_series_csv(const std::string& path, const std::vector<SecondSample>& series) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) fail("cannot write --out file '{}'", path);
-  out << metric_csv_header() << '\n';
-  for (const SecondSample& sample : series) out << metric_csv_fields(sample) << '\n';
-  if (!out) fail("error while writing --out file '{}'", path);
+  std::string text = metric_csv_header() + '\n';
+  for (const SecondSample& sample : series) text += metric_csv_fields(sample) + '\n';
+  write_file_atomically(path, text, "--out file");
 }
 
 void take_snapshot(const RunOptions& options, const Simulation& simulation) {
   const auto& state = simulation.state();
-  const auto& map = state.controllers[options.robot].map();
+  const auto robot = static_cast<std::size_t>(options.robot);
+  const auto& map = state.controllers[robot].map();
   if (!options.snapshot_svg.empty()) {
     const std::string title = fmt::format("seed {}  node{}  t = {} s  ({} cells known)", simulation.spec().settings.seed,
                                           options.robot, simulation.now().seconds(), map.known_count());
-    write_svg_file(options.snapshot_svg, map_svg(simulation.spec().arena, map, state.bodies, options.robot, title));
+    write_svg_file(options.snapshot_svg, map_svg(simulation.spec().arena, map, state.bodies, robot, title));
   }
   if (!options.snapshot_csv.empty()) write_map_csv(options.snapshot_csv, map);
 }
@@ -62,23 +63,34 @@ void print_summary(const ExperimentConfig& config, const Simulation& simulation)
              summary.messages_confirmed, summary.messages_expired);
 }
 
-void run_command(const RunOptions& options) {
-  const ConfigSource source = options.config.source();
-  const ExperimentConfig config = parse_config(source);
-  Simulation simulation(config);
+// Every flag checked and every output path prepared before the run starts, so that a long run
+// never ends in an error that was known at its start.
+void check_options(const RunOptions& options, const ExperimentConfig& config) {
   const bool snapshot = !options.snapshot_svg.empty() || !options.snapshot_csv.empty();
   if (snapshot != options.snapshot_s.has_value()) {
     fail("--snapshot T needs --svg FILE or --map-csv FILE, and they need --snapshot T");
   }
-  if (options.robot >= simulation.spec().robot_count()) {
-    fail("--robot {} does not exist: the run has robots 0..{}", options.robot, simulation.spec().robot_count() - 1);
+  if (options.robot >= config.arena.robot_count) {
+    fail("--robot {} does not exist: the run has robots 0..{}", options.robot, config.arena.robot_count - 1);
   }
-  if (snapshot) {
-    const auto tick = static_cast<std::int64_t>(std::llround(*options.snapshot_s * kTicksPerSecond));
-    if (tick > config.duration.count()) {
-      fail("--snapshot {} is after the end of the run ({} s)", *options.snapshot_s, config.duration.count() / kTicksPerSecond);
-    }
-    simulation.run_until(Tick(tick));
+  if (options.snapshot_s) {
+    const double t = *options.snapshot_s;
+    const double end = static_cast<double>(config.duration.count()) / kTicksPerSecond;
+    if (!(std::isfinite(t) && t >= 0.0)) fail("--snapshot {}: expected a time in seconds >= 0", t);
+    if (t > end) fail("--snapshot {} is after the end of the run ({} s)", t, end);
+  }
+  if (!options.out_csv.empty()) prepare_output_file(options.out_csv, "--out file");
+  if (!options.snapshot_svg.empty()) prepare_output_file(options.snapshot_svg, "--svg file");
+  if (!options.snapshot_csv.empty()) prepare_output_file(options.snapshot_csv, "--map-csv file");
+}
+
+void run_command(const RunOptions& options) {
+  const ConfigSource source = options.config.source();
+  const ExperimentConfig config = parse_config(source);
+  check_options(options, config);
+  Simulation simulation(config);
+  if (options.snapshot_s) {
+    simulation.run_until(Tick(std::llround(*options.snapshot_s * kTicksPerSecond)));
     take_snapshot(options, simulation);
   }
   simulation.run();
@@ -95,11 +107,13 @@ void add_run_command(CLI::App& app) {
                       "Write the per-second series as CSV (header row; columns time_s, coverage, coverage_union, "
                       "hi_fraction, messages_sent, messages_confirmed, messages_expired, false_occupied)");
   command->add_option("--snapshot", options->snapshot_s, "Simulated time T in seconds at which to snapshot a robot's map")
-      ->check(CLI::NonNegativeNumber);
+      ->type_name("T");
   command->add_option("--svg", options->snapshot_svg,
                       "With --snapshot: draw the map (Unknown green, Frontier red, Free grey, Occupied black) over the arena");
   command->add_option("--map-csv", options->snapshot_csv, "With --snapshot: write the map as CSV (cx,cy,status)");
-  command->add_option("--robot", options->robot, "Robot whose map --snapshot shows (0-based)")->capture_default_str();
+  command->add_option("--robot", options->robot, "Robot whose map --snapshot shows (0-based)")
+      ->capture_default_str()
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   command->add_flag("--quiet,-q", options->quiet, "Print no summary");
   command->callback([options] { run_command(*options); });
 }

@@ -6,11 +6,11 @@
 namespace mcswarm::cli {
 namespace {
 
-std::atomic<bool> interrupted{false};
+std::atomic<bool> interrupted_flag{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the flag is written from a signal handler");
 
 extern "C" void on_interrupt(int) {
-  if (interrupted.exchange(true)) std::_Exit(130);
+  if (interrupted_flag.exchange(true)) std::_Exit(130);
 }
 
 }  // namespace
@@ -22,7 +22,9 @@ const std::atomic<bool>& interrupt_flag() {
     return true;
   }();
   (void)installed;
-  return interrupted;
+  return interrupted_flag;
 }
+
+bool interrupted() { return interrupted_flag.load(); }
 
 }  // namespace mcswarm::cli

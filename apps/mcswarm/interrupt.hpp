@@ -10,4 +10,7 @@ namespace mcswarm::cli {
 /// Installs the handler (idempotent) and returns the flag it sets.
 const std::atomic<bool>& interrupt_flag();
 
+/// Whether SIGINT or SIGTERM arrived since the handler was installed (exit status 130).
+bool interrupted();
+
 }  // namespace mcswarm::cli

@@ -10,8 +10,9 @@
 
 namespace mcswarm::cli {
 
-/// Draws every figure and table of `database` into `out` (maps from `maps`, if given). Throws Error
-/// if the script cannot be found or fails.
+/// Draws every figure and table of `database` into `out` (maps from `maps`, if given). The script
+/// is started with posix_spawn and an argument list (no shell, so no quoting). Throws a runtime
+/// Error if the script cannot be found, started, or fails.
 void run_plot_script(const std::filesystem::path& database, const std::filesystem::path& out,
                      const std::optional<std::filesystem::path>& maps);
 

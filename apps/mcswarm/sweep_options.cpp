@@ -3,25 +3,29 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <limits>
 
+#include "config_options.hpp"
 #include "interrupt.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/experiment/config_limits.hpp"
 #include "mcswarm/experiment/progress.hpp"
 
 namespace mcswarm::cli {
 
 void StudyCliOptions::add_to(CLI::App& command) {
   command.add_option("--jobs,-j", jobs, "Worker threads, one run each (0: one per core). Results do not depend on it")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, 4096));
   command.add_option("--arenas", arenas, "Use arenas (seeds) 1..N instead of the config's seed axis")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, static_cast<std::int64_t>(kMaxSweepRuns)));
   command.add_option("--duration", duration_s, "Simulated seconds per run; sets experiment.duration_s")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, std::numeric_limits<std::int64_t>::max()));
   command.add_option("--set", assignments, "Override any config key, e.g. --set radio.mac.expiry=always (repeatable)");
 }
 
 ConfigSource StudyCliOptions::apply(ConfigSource source) const {
-  if (duration_s) source.overrides.push_back({"experiment.duration_s", *duration_s});
+  if (duration_s) source.overrides.emplace_back("experiment.duration_s", SweepValue{*duration_s}, fmt::format("--duration {}", *duration_s));
   for (const auto& text : assignments) source.overrides.push_back(parse_assignment(text));
   return source;
 }

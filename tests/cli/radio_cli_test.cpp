@@ -70,10 +70,10 @@ TEST(RadioCli, CircleAndFileLayouts) {
   EXPECT_THAT(file.out, HasSubstr("3 nodes, link unit-disc (range 0.45 m, pdr 1)"));
   std::ofstream(path) << "0,0\n0.3;0\n";
   const auto bad = run_mcswarm({"radio", "--positions", path.string()});
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 2);  // a malformed input file: a usage error
   EXPECT_THAT(bad.err, HasSubstr("mcswarm: error: " + path.string() + ":2: expected two numbers 'x,y'"));
   const auto mismatch = run_mcswarm({"radio", "--positions", path.string(), "--nodes", "4"});
-  EXPECT_EQ(mismatch.exit_code, 1);
+  EXPECT_EQ(mismatch.exit_code, 2);
   std::filesystem::remove(path);
 }
 
@@ -126,12 +126,12 @@ TEST(RadioCli, SameSeedSameOutput) {
 TEST(ListCli, ListsEveryExtensionPointWithDefaults) {
   const auto result = run_mcswarm({"list"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  for (const char* text : {"Link models (radio.link.model)", "paper", "pdr_max = 0.95", "d0 = 0.5 m", "k = 0.25 /m",
-                           "perfect", "unit-disc", "range = 2 m", "MAC protocols (radio.mac.protocol)",
-                           "mixed-criticality", "switch_threshold_a = 5", "switch_threshold_b = 0.5",
-                           "expiry = hi-only", "buffers[0] = position", "hi, ttl_ticks 80, target_acks 9",
-                           "buffers[1] = coverage", "naive-broadcast", "repeats = 3",
-                           "Cohesion policies (explorer.cohesion)", "mixed (mc)"}) {
+  for (const char* text : {"Link models (radio.link.model)", "paper", "pdr_max = 0.95", "d0 = 0.5 m", "k = 0.25 1/m",
+                           "perfect", "unit-disc", "range = 2.0 m", "MAC protocols (radio.mac.protocol)",
+                           "mixed-criticality", "switch_threshold_a = 5.0", "switch_threshold_b = 0.5",
+                           "expiry = \"hi-only\"", "{name = \"position\", criticality = \"hi\", ttl_ticks = 80, target_acks = 9}",
+                           "{name = \"coverage\"", "naive-broadcast", "repeats = 3",
+                           "Cohesion policies (explorer.cohesion)", "mixed (mc)", "half_coefficient = 1.0"}) {
     EXPECT_THAT(result.out, HasSubstr(text)) << text;
   }
 }

@@ -75,9 +75,9 @@ TEST(RunCli, BadInputIsAClearError) {
   EXPECT_THAT(result.err, HasSubstr("--robot 10 does not exist"));
   result = run_mcswarm({"run", "--config", "/nonexistent.toml"});
   EXPECT_NE(result.exit_code, 0);
-  result = run_mcswarm({"run", "--duration", "1", "--out", "/nonexistent-dir/x.csv"});
-  EXPECT_NE(result.exit_code, 0);
-  EXPECT_THAT(result.err, HasSubstr("cannot write --out file"));
+  result = run_mcswarm({"run", "--duration", "1", "--out", "/proc/nonexistent-dir/x.csv"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr("cannot create the folder '/proc/nonexistent-dir' for --out file"));
 }
 
 TEST(RunCli, HelpListsEveryCommand) {
