@@ -6,7 +6,7 @@ BUILD_DIR := build/$(PRESET)
 MCSWARM := $(BUILD_DIR)/apps/mcswarm/mcswarm
 RESULTS ?= results
 
-.PHONY: all deps configure build test reproduce bench test-asan clean
+.PHONY: all deps configure build test reproduce bench test-asan asan-runs fuzz docs clean
 
 all: build
 
@@ -31,8 +31,23 @@ reproduce: build
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_bench; do $$b; done
 
+# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (tests and program only).
 test-asan:
-	$(MAKE) test PRESET=asan
+	scripts/ci-stages.sh asan-tests
+
+# Whole runs, the radio alone and a small sweep with the sanitized program.
+asan-runs:
+	scripts/ci-stages.sh asan-runs
+
+# Every libFuzzer harness of fuzz/ for FUZZ_SECONDS each (clang 14; fails on any finding).
+FUZZ_SECONDS ?= 60
+fuzz:
+	scripts/fuzz.sh $(FUZZ_SECONDS)
+
+# docs/config.md, generated from the key table (a test checks that it is up to date).
+docs: configure
+	cmake --build --preset $(PRESET) --target mcswarm_cli
+	$(MCSWARM) config docs --out docs/config.md
 
 clean:
 	rm -rf build

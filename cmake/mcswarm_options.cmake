@@ -13,5 +13,10 @@ if(MCSWARM_SANITIZE)
                                                    -fno-sanitize-recover=all)
   target_link_options(mcswarm_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(MCSWARM_BUILD_FUZZERS)
+  # Coverage for libFuzzer in everything; the harnesses link with -fsanitize=fuzzer (fuzz/).
+  target_compile_options(mcswarm_options INTERFACE -fsanitize=fuzzer-no-link)
+  target_link_options(mcswarm_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 # The program version, recorded with every stored result.
 target_compile_definitions(mcswarm_options INTERFACE MCSWARM_VERSION="${PROJECT_VERSION}")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages mcswarm needs to build, test, benchmark and plot, if any are
 # missing. Safe to run any number of times: it does nothing when everything is present.
+# `scripts/ensure-deps.sh fuzz` also installs clang 14 and libFuzzer for `make fuzz`.
 set -euo pipefail
 
 packages=(
@@ -9,6 +10,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
 )
+if [[ "${1:-}" == "fuzz" ]]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for package in "${packages[@]}"; do

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The sanitizer and fuzzing stages of CI, one command per stage, each timed. .ci/run calls them.
+#
+#   scripts/ci-stages.sh asan-tests     the whole test suite built with AddressSanitizer and
+#                                       UndefinedBehaviorSanitizer (the `asan` preset; tests and the
+#                                       program only, no benchmarks)
+#   scripts/ci-stages.sh asan-runs      whole runs of every policy, the radio alone, a small sweep and
+#                                       its export with the sanitized program
+#   scripts/ci-stages.sh fuzz [SECONDS] every fuzz harness for SECONDS (default 60) each
+#   scripts/ci-stages.sh all [SECONDS]  all three
+#
+# A stage fails on any test failure, sanitizer report (the sanitized build aborts on the first
+# one), leak, fuzz crash or timeout. JOBS (default 2) sets the build's parallelism.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${JOBS:-2}
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+timed() {
+  local stage=$1
+  shift
+  local start=$SECONDS
+  "$@"
+  echo "ci-stages: $stage took $(( SECONDS - start )) s"
+}
+
+asan_build() {
+  scripts/ensure-deps.sh
+  [[ -f build/asan/build.ninja ]] || cmake --preset asan >/dev/null
+  cmake --build --preset asan -j "$jobs"
+}
+
+asan_tests() {
+  asan_build
+  ctest --preset asan
+}
+
+asan_runs() {
+  asan_build
+  local program=build/asan/apps/mcswarm/mcswarm
+  local work
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' RETURN
+  for policy in none constant half mixed; do
+    "$program" run --policy "$policy" --k 0.25 --seed 3 --out "$work/$policy.csv" -q
+  done
+  "$program" run --policy mc --k 1 --seed 47 --snapshot 95 --svg "$work/map.svg" --map-csv "$work/map.csv" -q
+  "$program" run --set radio.link.model=unit-disc --set radio.mac.protocol=naive-broadcast --duration 300 -q
+  "$program" radio --nodes 10 --spacing 0.5 --k 0.5 --duration 60 --csv "$work/radio.csv" >/dev/null
+  "$program" sweep --db "$work/study.sqlite" --arenas 2 --duration 120 --jobs "$jobs"
+  "$program" export --db "$work/study.sqlite" --csv "$work/csv"
+  "$program" config show >/dev/null
+  "$program" list >/dev/null
+}
+
+case "${1:-all}" in
+  asan-tests) timed asan-tests asan_tests ;;
+  asan-runs) timed asan-runs asan_runs ;;
+  fuzz) timed fuzz scripts/fuzz.sh "${2:-60}" ;;
+  all)
+    timed asan-tests asan_tests
+    timed asan-runs asan_runs
+    timed fuzz scripts/fuzz.sh "${2:-60}"
+    ;;
+  *)
+    echo "usage: scripts/ci-stages.sh asan-tests|asan-runs|fuzz [SECONDS]|all [SECONDS]" >&2
+    exit 2
+    ;;
+esac
