@@ -17,11 +17,13 @@ foreach(module IN LISTS MCSWARM_MODULES)
   endif()
 endforeach()
 
-# Tests of the command-line program itself (tests/cli/*_test.cpp) run the built binary.
+# Tests of the command-line program itself (tests/cli/*_test.cpp) run the built binary, or its parser.
 file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
 if(_cli_tests)
   add_executable(cli_tests ${_cli_tests})
-  target_link_libraries(cli_tests PRIVATE mcswarm GTest::gtest GTest::gmock GTest::gtest_main nlohmann_json::nlohmann_json)
+  # The program's own objects too, for the tests that call its parser in-process (run_cli).
+  target_link_libraries(cli_tests PRIVATE mcswarm_cli_objects GTest::gtest GTest::gmock GTest::gtest_main
+                                          nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_tests PRIVATE
     MCSWARM_TESTDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/testdata"
     MCSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

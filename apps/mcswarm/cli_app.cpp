@@ -91,13 +91,10 @@ std::string suggest_option(CLI::App& command) {
   return {};
 }
 
-// Parse-only mode: the commands' callbacks do nothing.
-void disarm(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-    sub->callback([] {});
-    disarm(*sub);
-  }
-}
+// Parse-only mode: thrown by the app's parse-complete callback, which CLI11 runs after every
+// argument has been parsed and checked and before any command's callback. (Replacing the commands'
+// callbacks instead would destroy the options they keep alive, which CLI11 still writes to.)
+struct ParsedWithoutRunning {};
 
 }  // namespace
 
@@ -121,11 +118,13 @@ int run_cli(std::span<const std::string> args, CliMode mode, std::FILE* err) {
   std::unique_ptr<CLI::App> app;
   try {
     app = make_app();
-    if (mode == CliMode::kParseOnly) disarm(*app);
+    if (mode == CliMode::kParseOnly) app->parse_complete_callback([] { throw ParsedWithoutRunning{}; });
     check_commands(*app, args, "mcswarm");
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes the arguments last first
     try {
       app->parse(reversed);
+    } catch (const ParsedWithoutRunning&) {
+      return kExitSuccess;
     } catch (const CLI::ParseError& e) {
       if (e.get_exit_code() != static_cast<int>(CLI::ExitCodes::Success)) {
         const auto [command, name] = active_command(*app);

@@ -54,7 +54,6 @@ TEST(CohesionPolicies, TableHasUniqueNamesAndAliasesInVariantOrder) {
     EXPECT_TRUE(names.insert(std::string(info.name)).second) << info.name;
     EXPECT_TRUE(names.insert(std::string(info.alias)).second) << info.alias;
     EXPECT_FALSE(info.description.empty());
-    EXPECT_FALSE(info.parameters.empty());
   }
 }
 

@@ -36,6 +36,20 @@ TEST(ConfigDocs, EveryKeyIsDeclaredOnceAndDescribed) {
   EXPECT_GT(keys, 50u);
 }
 
+std::size_t alternatives_of(const std::string& selector) {
+  std::size_t count = 0;
+  for (const ConfigKeyInfo& row : config_key_table()) count += row.kind == Kind::kAlternative && row.path == selector;
+  return count;
+}
+
+TEST(ConfigDocs, EveryAlternativeOfTheSettingsIsDeclared) {
+  // A new link model, MAC protocol or cohesion policy needs its declaration in config_keys.cpp.
+  EXPECT_EQ(alternatives_of("radio.link.model"), std::variant_size_v<LinkModel::Alternative>);
+  EXPECT_EQ(alternatives_of("radio.mac.protocol"), std::variant_size_v<MacSettings>);
+  EXPECT_EQ(alternatives_of("explorer.cohesion"), std::variant_size_v<CohesionPolicy>);
+  EXPECT_EQ(alternatives_of("arena.obstacle_groups[].shape"), 2u);
+}
+
 TEST(ConfigDocs, TheReferenceShowsTypesDefaultsRangesUnitsAndNotes) {
   const std::string docs = config_reference_markdown();
   EXPECT_THAT(docs, HasSubstr("| `k` | float | `0.25` | > 0 | 1/m | fall-off"));

@@ -15,18 +15,20 @@
 #include "mcswarm/radio/slot_medium.hpp"
 
 // Counts every heap allocation of this test program (replacing the global operator new is the
-// one portable way to see them).
+// one portable way to see them). The replacements are never inlined: inlined into a caller, g++
+// would see memory from the built-in operator new handed to std::free and warn
+// (-Wmismatched-new-delete), not knowing that this operator new is the one that called malloc.
 namespace {
 std::atomic<std::size_t> g_allocations{0};
 }  // namespace
 
-void* operator new(std::size_t size) {
+[[gnu::noinline]] void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mcswarm {
 namespace {

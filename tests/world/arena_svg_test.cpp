@@ -6,8 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "mcswarm/world/arena_generator.hpp"
 #include "../test_support.hpp"
@@ -27,6 +28,26 @@ std::string layer(const std::string& svg, const std::string& name) {
   if (start == std::string::npos) return {};
   const auto end = svg.find("\n  </g>", start);  // the layer's own closing tag, at depth 0
   return svg.substr(start, end - start);
+}
+
+/// The value of the attribute `name` in the element starting at `element` ("" if absent).
+std::string attribute(std::string_view element, std::string_view name) {
+  const std::string key = " " + std::string(name) + "=\"";
+  const auto start = element.find(key);
+  if (start == std::string_view::npos) return {};
+  const auto value = start + key.size();
+  return std::string(element.substr(value, element.find('"', value) - value));
+}
+
+/// The x1 of every vertical <line> (x1 == x2) in `svg`, in document order.
+std::vector<std::string> vertical_line_xs(const std::string& svg) {
+  std::vector<std::string> xs;
+  for (auto at = svg.find("<line "); at != std::string::npos; at = svg.find("<line ", at + 1)) {
+    const std::string_view element = std::string_view(svg).substr(at, svg.find('>', at) - at);
+    const std::string x1 = attribute(element, "x1");
+    if (!x1.empty() && x1 == attribute(element, "x2")) xs.push_back(x1);
+  }
+  return xs;
 }
 
 /// One box, one cylinder, two robots inside the standard walls.
@@ -61,12 +82,11 @@ TEST(DrawArena, GridLinesSitOnOddMultiplesOfFiveCentimetres) {
   SvgCanvas canvas({{-3.3, -3.3}, {3.3, 3.3}}, 100.0);
   draw_arena(canvas, small_arena());
   const std::string grid = layer(canvas.str(), "grid");
-  const std::regex vertical(R"re(<line x1="([-0-9.]+)" y1="[-0-9.]+" x2="\1")re");
   int lines = 0;
   double smallest = 1e9;
   double largest = -1e9;
-  for (auto it = std::sregex_iterator(grid.begin(), grid.end(), vertical); it != std::sregex_iterator(); ++it) {
-    const double x = std::stod((*it)[1]) / 100.0 - 3.3;
+  for (const std::string& x1 : vertical_line_xs(grid)) {
+    const double x = std::stod(x1) / 100.0 - 3.3;
     const double twentieths = x / 0.05;  // an odd integer for a cell boundary
     EXPECT_NEAR(twentieths, std::round(twentieths), 1e-6) << x;
     EXPECT_EQ(std::abs(static_cast<long>(std::lround(twentieths))) % 2, 1) << x;

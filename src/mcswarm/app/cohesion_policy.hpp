@@ -12,7 +12,8 @@
 //
 // The set is closed, so a policy is a std::variant of small parameter structs and `cohesion_weight`
 // is the one place that interprets them. To add a policy: add a struct, an alternative, a branch in
-// `cohesion_weight` and a row in `kCohesionPolicies` (which `mcswarm list` prints).
+// `cohesion_weight`, a row in `kCohesionPolicies` (names and description), and the policy's config
+// keys in experiment/config_keys.cpp (docs/architecture.md, "Adding things").
 #pragma once
 
 #include <array>
@@ -48,18 +49,15 @@ struct CohesionPolicyInfo {
   std::string_view name;         ///< used in configs and on the command line
   std::string_view alias;        ///< the reference's short name, also accepted
   std::string_view description;  ///< one line
-  std::string_view parameters;   ///< the parameters and their defaults, human-readable
-  CohesionPolicy policy;         ///< the policy with its default parameters
+  CohesionPolicy policy;         ///< the policy with its default parameters (config keys: experiment/config_keys.cpp)
 };
 
 inline constexpr std::array<CohesionPolicyInfo, 4> kCohesionPolicies{{
-    {"none", "nc", "no cohesion term", "-", NoCohesion{}},
-    {"constant", "cc", "cohesion always applied: cost 8 d^3, d = distance to the centroid in m", "coefficient = 8 /m^3",
-     ConstantCohesion{}},
-    {"half", "hc", "cohesion always applied at half the centroid distance: cost 8 (d/2)^3 = d^3",
-     "coefficient = 1 /m^3", HalfCohesion{}},
+    {"none", "nc", "no cohesion term", NoCohesion{}},
+    {"constant", "cc", "cohesion always applied: cost 8 d^3, d = distance to the centroid in m", ConstantCohesion{}},
+    {"half", "hc", "cohesion always applied at half the centroid distance: cost 8 (d/2)^3 = d^3", HalfCohesion{}},
     {"mixed", "mc", "cohesion 8 d^3 only while the MAC was in HI within the last window (the paper's method)",
-     "coefficient = 8 /m^3, window = 300 ticks", MixedCriticalityCohesion{}},
+     MixedCriticalityCohesion{}},
 }};
 
 /// The policy called `name` (or its alias), with default parameters. Fails listing the valid names.

@@ -36,6 +36,7 @@
 #include <variant>
 #include <vector>
 
+#include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/closest_match.hpp"
 #include "mcswarm/core/tick.hpp"
 #include "mcswarm/experiment/config_reference.hpp"
@@ -710,7 +711,8 @@ class Choice final : public Member<Owner> {
     for (const auto& alternative : alternatives_) {
       if (alternative->holds(holder)) return alternative.get();
     }
-    return alternatives_.front().get();  // unreachable when every alternative of the holder is declared
+    MCSWARM_ASSERT(false, "a settings alternative has no declaration in the key table");
+    return alternatives_.front().get();
   }
   const Alternative<Holder>& find(const TomlReader& table, const std::string& name) const {
     std::vector<std::string_view> valid;

@@ -302,11 +302,16 @@ void ConfigDocument::set(std::string_view key_path, std::string_view value_text,
       fail("{}: {}: {} is out of range: integers must be in [{}, {}]", origin, abbreviated(key_path), abbreviated(value_text),
            std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
     }
-    if (!is_bare_word(value_text)) {
+    const auto not_a_value = [&] {
       fail("{}: {} is not a TOML value ({}); write strings in quotes, e.g. '\"text\"'", origin, abbreviated(value_text),
            e.description());
+    };
+    if (!is_bare_word(value_text)) not_a_value();
+    try {
+      parsed = toml::parse(fmt::format("{} = {}", key_path, quoted(value_text)), origin);
+    } catch (const toml::parse_error&) {
+      not_a_value();  // not even as a string, e.g. invalid UTF-8
     }
-    parsed = toml::parse(fmt::format("{} = {}", key_path, quoted(value_text)), origin);
   }
   // The text must hold exactly this one key: a newline in the value could smuggle in others.
   const toml::table* chain = &parsed;

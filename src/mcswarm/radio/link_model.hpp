@@ -20,7 +20,8 @@
 //
 // `LinkModel` is the closed set of these as a std::variant: a new model is a new struct with
 // `delivery_probability(double) const` and `validate(key_path) const`, one more alternative here,
-// and one more row in the `mcswarm list` table.
+// and its declaration with its config keys in experiment/config_keys.cpp (which `mcswarm list`,
+// `config show` and docs/config.md follow).
 #pragma once
 
 #include <cmath>
