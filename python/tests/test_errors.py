@@ -48,7 +48,7 @@ def test_config_errors_are_mcswarm_errors_and_value_errors():
 
 
 def test_bad_run_arguments_and_files_are_config_errors(tmp_path):
-    with pytest.raises(mcswarm.ConfigError, match="unknown cohesion policy \"sometimes\".*mixed"):
+    with pytest.raises(mcswarm.ConfigError, match="explorer.cohesion: 'sometimes' is not one of: .*mixed"):
         mcswarm.run(policy="sometimes")
     with pytest.raises(mcswarm.ConfigError, match="nowhere.toml"):
         mcswarm.Config.load(tmp_path / "nowhere.toml")
