@@ -19,6 +19,18 @@ foreach(module IN LISTS MCSWARM_MODULES)
   set(MCSWARM_OBJECTS_${module} ${_mcswarm_below} mcswarm_${module})
   list(APPEND _mcswarm_below mcswarm_${module})
 endforeach()
+# The program version (core/version.hpp): `git describe` of the sources, re-read on every build so
+# that it follows HEAD and the working tree; the header changes (and version.cpp recompiles) only
+# when the version does.
+set(_git_version_header ${PROJECT_BINARY_DIR}/generated/mcswarm_git_version.hpp)
+add_custom_target(mcswarm_git_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_git_version_header}
+          -DFALLBACK=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${_git_version_header}
+  COMMENT "Reading the program version (git describe)" VERBATIM)
+add_dependencies(mcswarm_core mcswarm_git_version)
+target_include_directories(mcswarm_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
 get_target_property(_experiment_type mcswarm_experiment TYPE)
 if(_experiment_type STREQUAL "INTERFACE_LIBRARY")
   target_link_libraries(mcswarm_experiment INTERFACE tomlplusplus::tomlplusplus SQLite::SQLite3)
