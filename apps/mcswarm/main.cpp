@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const mcswarm::Error& e) {
     fmt::print(stderr, "mcswarm: error: {}\n", e.what());
-    return 1;
+    return e.kind() == mcswarm::ErrorKind::kUsage ? 2 : 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "mcswarm: unexpected error: {}\n", e.what());
     return 2;

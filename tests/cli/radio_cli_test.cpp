@@ -70,10 +70,10 @@ TEST(RadioCli, CircleAndFileLayouts) {
   EXPECT_THAT(file.out, HasSubstr("3 nodes, link unit-disc (range 0.45 m, pdr 1)"));
   std::ofstream(path) << "0,0\n0.3;0\n";
   const auto bad = run_mcswarm({"radio", "--positions", path.string()});
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 2);  // a bad input file: a usage error
   EXPECT_THAT(bad.err, HasSubstr("mcswarm: error: " + path.string() + ":2: expected two numbers 'x,y'"));
   const auto mismatch = run_mcswarm({"radio", "--positions", path.string(), "--nodes", "4"});
-  EXPECT_EQ(mismatch.exit_code, 1);
+  EXPECT_EQ(mismatch.exit_code, 2);
   std::filesystem::remove(path);
 }
 

@@ -162,10 +162,10 @@ void SvgCanvas::write(const std::filesystem::path& path) const { write_svg_file(
 
 void write_svg_file(const std::filesystem::path& path, std::string_view document) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail("cannot open SVG file {} for writing: {}", path.string(), std::strerror(errno));
+  if (!out) fail_runtime("cannot open SVG file {} for writing: {}", path.string(), std::strerror(errno));
   out << document;
   out.close();
-  if (!out) fail("cannot write SVG file {}: {}", path.string(), std::strerror(errno));
+  if (!out) fail_runtime("cannot write SVG file {}: {}", path.string(), std::strerror(errno));
 }
 
 }  // namespace mcswarm
