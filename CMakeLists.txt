@@ -16,6 +16,7 @@ option(MCSWARM_WERROR "Treat compiler warnings as errors" OFF)
 option(MCSWARM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MCSWARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MCSWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MCSWARM_MPI "Build `mcswarm sweep --mpi` when an MPI library is found (OpenMPI: libopenmpi-dev)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,9 +27,25 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+if(MCSWARM_MPI)
+  # The C API from C++, without the deprecated MPI C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX TRUE)
+  find_package(MPI COMPONENTS CXX)
+endif()
+# MCSWARM_HAVE_MPI: the mpi module (src/mcswarm/mpi) is built and `mcswarm sweep --mpi` works.
+set(MCSWARM_HAVE_MPI ${MPI_CXX_FOUND})
 
 include(cmake/mcswarm_options.cmake)
 include(cmake/mcswarm_modules.cmake)
+if(MCSWARM_HAVE_MPI)
+  # Above the library's modules (it drives studies): its own object library, linked into the CLI.
+  file(GLOB _mpi_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mcswarm/mpi/*.cpp)
+  add_library(mcswarm_mpi STATIC ${_mpi_sources})
+  target_link_libraries(mcswarm_mpi PUBLIC mcswarm MPI::MPI_CXX)
+  message(STATUS "mcswarm: MPI found (${MPIEXEC_EXECUTABLE}): building `mcswarm sweep --mpi`")
+else()
+  message(STATUS "mcswarm: no MPI library: `mcswarm sweep --mpi` is not built")
+endif()
 
 add_subdirectory(apps/mcswarm)
 add_subdirectory(examples)

@@ -7,6 +7,7 @@ packages=(
   g++ cmake ninja-build make pkg-config
   libfmt-dev libcli11-dev libtomlplusplus-dev libsqlite3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
 )
 
