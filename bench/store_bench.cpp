@@ -2,8 +2,10 @@
 //
 // BM_WriteRun: one finished run of 1200 per-second samples, written in one transaction (the
 // paper's study writes 1600 of these). BM_WriteRunTmpfs: the same on tmpfs, which separates
-// SQLite's own work from the fsync at each commit. BM_ExportCsv: the export of 100 runs (120000
-// series rows).
+// SQLite's own work from the fsync at each commit. BM_ClaimAndStore: what a sweep's store side (and
+// MPI rank 0) does per run: one claim transaction, then the run's transaction, which also removes
+// the claim; its rate is rank 0's commit throughput (docs/cluster.md). BM_ExportCsv: the export of
+// 100 runs (120000 series rows).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -11,19 +13,25 @@
 #include <filesystem>
 
 #include "mcswarm/experiment/result_store.hpp"
+#include "mcswarm/experiment/result_store_claims.hpp"
 
 namespace mcswarm {
 namespace {
 
-RunRecord synthetic_record(std::size_t run_id) {
+// The effective config of run `index`: about the size of the paper config's (3-4 kB).
+std::string config_of(std::size_t index) {
+  std::string text = fmt::format("[experiment]\nseed = {}\n", index);
+  for (int key = 0; key < 100; ++key) text += fmt::format("[table{}]\nkey = \"a value of some length\"\n", key);
+  return text;
+}
+
+RunRecord synthetic_record(std::size_t index) {
   RunRecord record;
-  record.spec.run_id = run_id;
-  record.spec.assignments = {{"explorer.cohesion", std::string("mixed")},
-                             {"radio.link.k", 0.25},
-                             {"arena.seed", static_cast<std::int64_t>(run_id)}};
+  record.spec.position = index;
+  record.spec.run_id = run_id_for(config_of(index), kBehaviourVersion);
   record.policy = "mixed";
   record.k = 0.25;
-  record.seed = run_id;
+  record.seed = index;
   for (std::size_t s = 1; s <= 1200; ++s) {
     SecondSample sample;
     sample.time_s = static_cast<double>(s);
@@ -47,21 +55,23 @@ std::filesystem::path fresh_dir(const std::filesystem::path& base, const char* n
   return path;
 }
 
-const ExperimentIdentity kIdentity{"[bench]\nruns = 1\n", "bench", ""};
+const StudyIdentity kIdentity{"[bench]\nruns = 1\n", kBehaviourVersion, "bench"};
 
 void write_runs(benchmark::State& state, const std::filesystem::path& base) {
   const auto dir = fresh_dir(base, "write");
   {
-    ResultStore store = ResultStore::open(dir / "bench.sqlite", kIdentity);
-    std::size_t id = 0;
+    ResultStore store = ResultStore::open_study(dir / "bench.sqlite", kIdentity);
+    std::size_t index = 0;
     RunRecord record = synthetic_record(0);
     for (auto _ : state) {
-      record.spec.run_id = id;
-      record.spec.assignments[2].value = static_cast<std::int64_t>(id);
-      store.write_run(record);
-      ++id;
+      state.PauseTiming();
+      const std::string config = config_of(index);
+      record.spec.run_id = run_id_for(config, kBehaviourVersion);
+      state.ResumeTiming();
+      store.write_run(record, config);
+      ++index;
     }
-    state.SetItemsProcessed(static_cast<std::int64_t>(id) * 1200);
+    state.SetItemsProcessed(static_cast<std::int64_t>(index) * 1200);
   }
   std::filesystem::remove_all(dir);
 }
@@ -80,13 +90,45 @@ void BM_WriteRunTmpfs(benchmark::State& state) {
 }
 BENCHMARK(BM_WriteRunTmpfs)->Unit(benchmark::kMillisecond);
 
+// Per run: claim it (one transaction), store it (another, which drops the claim).
+void BM_ClaimAndStore(benchmark::State& state) {
+  const auto dir = fresh_dir(std::filesystem::temp_directory_path(), "claim");
+  {
+    constexpr std::size_t kRuns = 20000;  // more than any benchmark iteration count here
+    std::vector<RunSpec> runs(kRuns);
+    std::vector<std::string> configs(kRuns);
+    for (std::size_t i = 0; i < kRuns; ++i) {
+      configs[i] = config_of(i);
+      runs[i].position = i;
+      runs[i].run_id = run_id_for(configs[i], kBehaviourVersion);
+    }
+    ResultStore store = ResultStore::open_study(dir / "bench.sqlite", kIdentity);
+    ClaimSession claims(store, runs);
+    RunRecord record = synthetic_record(0);
+    std::size_t stored = 0;
+    for (auto _ : state) {
+      const SourceAnswer answer = claims.next();
+      if (!answer.spec) {
+        state.SkipWithError("ran out of runs");
+        break;
+      }
+      record.spec = *answer.spec;
+      store.write_run(record, configs[answer.spec->position]);
+      ++stored;
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(stored));  // items/s = runs stored per second
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_ClaimAndStore)->Unit(benchmark::kMillisecond);
+
 void BM_ExportCsv(benchmark::State& state) {
   const auto dir = fresh_dir(std::filesystem::temp_directory_path(), "export");
   {
-    ResultStore store = ResultStore::open(dir / "bench.sqlite", kIdentity);
-    for (std::size_t id = 0; id < 100; ++id) {
-      RunRecord record = synthetic_record(id);
-      store.write_run(record);
+    ResultStore store = ResultStore::open_study(dir / "bench.sqlite", kIdentity);
+    for (std::size_t index = 0; index < 100; ++index) {
+      const RunRecord record = synthetic_record(index);
+      store.write_run(record, config_of(index));
     }
     for (auto _ : state) store.export_csv(dir / "csv");
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 100 * 1200);

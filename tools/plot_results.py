@@ -35,6 +35,7 @@ import math
 import os
 import sqlite3
 import sys
+import urllib.parse
 
 PROG = "plot_results.py"
 
@@ -114,19 +115,46 @@ class Run:
     __slots__ = ("run_id", "policy", "k", "seed", "times", "coverage", "hi_fraction")
 
 
+SCHEMA_VERSION = "2"
+
+
+def connect(path):
+    """A connection to the store at `path` that writes nothing, also on read-only media.
+
+    As mcswarm does (ResultStore::open_existing): a WAL store needs a writable -shm file beside it,
+    so a store whose file or folder is not writable is opened immutable, which reads the file as it
+    is; that is complete unless a non-empty -wal file is beside it (then copy both elsewhere)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.access(path, os.W_OK) and os.access(folder, os.W_OK):
+        return sqlite3.connect(path)
+    wal = path + "-wal"
+    if os.path.isfile(wal) and os.path.getsize(wal) > 0:
+        raise PlotError(f"{path} is on read-only storage with a write-ahead log ({wal}) that was never "
+                        "checkpointed: copy both files to writable storage and read them there")
+    uri = "file:" + urllib.parse.quote(os.path.abspath(path)) + "?immutable=1"
+    return sqlite3.connect(uri, uri=True)
+
+
 def read_database(path, np):
     """The runs (with their series as numpy arrays) and the meta table of the database at `path`."""
     if not os.path.isfile(path):
         raise PlotError(f"{path}: no such result database")
     try:
-        # Opened read-write because a WAL database needs its -shm file; nothing is written.
-        connection = sqlite3.connect(path)
+        connection = connect(path)
         tables = {row[0] for row in connection.execute("SELECT name FROM sqlite_schema WHERE type = 'table'")}
         if not {"meta", "runs", "series"} <= tables:
             raise PlotError(f"{path} is not an mcswarm result database (tables: {', '.join(sorted(tables)) or 'none'})")
         meta = dict(connection.execute("SELECT key, value FROM meta"))
+        if meta.get("schema_version") != SCHEMA_VERSION:
+            raise PlotError(f"{path} has result schema version {meta.get('schema_version', '(none)')}, this script "
+                            f"reads version {SCHEMA_VERSION}: run the sweep into a new --db with this mcswarm")
+        versions = [row[0] for row in connection.execute("SELECT DISTINCT behaviour_version FROM runs ORDER BY 1")]
+        if len(versions) > 1:
+            print(f"{PROG}: warning: {path} holds runs of behaviour versions {', '.join(map(str, versions))}; the "
+                  "figures pool them (select one with `mcswarm export --where behaviour_version=N`)", file=sys.stderr)
         runs = []
-        for run_id, policy, k, seed in connection.execute("SELECT run_id, policy, k, seed FROM runs ORDER BY run_id"):
+        for run_id, policy, k, seed in connection.execute(
+                "SELECT run_id, policy, k, seed FROM runs ORDER BY policy, k, seed, run_id"):
             run = Run()
             run.run_id, run.policy, run.k, run.seed = run_id, policy, float(k), seed
             rows = connection.execute(

@@ -46,7 +46,7 @@ void reproduce(const ReproduceOptions& options) {
   report_study(run_study_with_progress(source, options.study, database), database);
 
   fmt::print("2/4 export: CSV into {}\n", (out / "csv").string());
-  ResultStore::open_existing(database).export_csv(out / "csv");
+  (void)ResultStore::open_existing(database).export_csv(out / "csv");
 
   fmt::print("3/4 maps: Figure 1 (constant and no cohesion, perfect network, 95 s) into {}\n", (out / "maps").string());
   const ExperimentConfig config = parse_config(options.study.apply(source));

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "interrupt.hpp"
@@ -18,6 +20,12 @@ void StudyCliOptions::add_to(CLI::App& command) {
   command.add_option("--duration", duration_s, "Simulated seconds per run; sets experiment.duration_s")
       ->check(CLI::PositiveNumber);
   command.add_option("--set", assignments, "Override any config key, e.g. --set radio.mac.expiry=always (repeatable)");
+  command.add_option("--shard", shard,
+                     "Run only part I of N of the study's runs (e.g. 2/8, for job arrays: one store per part, then "
+                     "`mcswarm merge`)");
+  command.add_flag("--allow-mixed-versions", allow_mixed_versions,
+                   "Add runs to a store that holds runs of another behaviour version (kept apart by --where "
+                   "behaviour_version=N)");
 }
 
 ConfigSource StudyCliOptions::apply(ConfigSource source) const {
@@ -26,26 +34,37 @@ ConfigSource StudyCliOptions::apply(ConfigSource source) const {
   return source;
 }
 
-StudyOutcome run_study_with_progress(const ConfigSource& source, const StudyCliOptions& options,
-                                     const std::string& database) {
+StudyOptions StudyCliOptions::study_options(const std::string& database) const {
   StudyOptions study;
   study.database = database;
-  study.jobs = options.jobs;
-  study.arenas = options.arenas;
+  study.jobs = jobs;
+  study.arenas = arenas;
+  if (shard) study.shard = Shard::parse(*shard);
+  study.allow_mixed_versions = allow_mixed_versions;
   study.cancel = &interrupt_flag();
   study.progress = &std::cerr;
   study.terminal = stderr_is_terminal();
-  return run_study(options.apply(source), study);
+  return study;
+}
+
+StudyOutcome run_study_with_progress(const ConfigSource& source, const StudyCliOptions& options,
+                                     const std::string& database) {
+  return run_study(options.apply(source), options.study_options(database));
 }
 
 void report_study(const StudyOutcome& outcome, const std::string& database) {
-  const std::size_t stored = outcome.already_done + outcome.finished;
+  for (const std::string& warning : outcome.warnings) fmt::print(stderr, "mcswarm: warning: {}\n", warning);
+  const std::size_t stored = outcome.already_done + outcome.finished + outcome.by_others;
   if (outcome.cancelled) {
-    fail("interrupted: {} of {} runs are stored in {}; run the same command again to do the other {}", stored,
-         outcome.total, database, outcome.total - stored);
+    fmt::print(stderr, "mcswarm: interrupted: {} of {} runs are stored in {}; run the same command again to do the other {}\n",
+               stored, outcome.total, database, outcome.total - stored);
+    std::fflush(stdout);
+    std::exit(130);
   }
-  fmt::print("{} runs in {}: {} were already there, {} run now in {:.1f} s", outcome.total, database,
-             outcome.already_done, outcome.finished, outcome.wall_seconds);
+  fmt::print("{} runs in {}: {} were already there, {} run now", outcome.total, database, outcome.already_done,
+             outcome.finished);
+  if (outcome.by_others > 0) fmt::print(", {} by other sweeps", outcome.by_others);
+  fmt::print(" in {:.1f} s", outcome.wall_seconds);
   if (outcome.finished > 0 && outcome.wall_seconds > 0) {
     fmt::print(" ({:.2f} runs/s)", static_cast<double>(outcome.finished) / outcome.wall_seconds);
   }

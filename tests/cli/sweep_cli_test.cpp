@@ -61,8 +61,8 @@ TEST(SweepCli, ResultsDoNotDependOnJobs) {
   EXPECT_EQ(exported(dir / "jobs1.sqlite", dir / "csv1"), exported(dir / "jobs2.sqlite", dir / "csv2"));
   // runs.csv: one row per run with the resolved policy, k, seed and every swept parameter.
   const std::string runs = read_whole_file(dir / "csv1" / "runs.csv");
-  EXPECT_THAT(runs, HasSubstr("run_id,policy,k,seed,explorer.cohesion,experiment.seed"));
-  EXPECT_THAT(runs, HasSubstr("\n0,none,0.25,1,none,1\n"));
+  EXPECT_THAT(runs, HasSubstr("run_id,policy,k,seed,behaviour_version,experiment.seed,explorer.cohesion\n"));
+  EXPECT_THAT(runs, ::testing::ContainsRegex("\n[0-9a-f]{16},none,0.25,1,[0-9]+,1,none\n"));
 }
 
 TEST(SweepCli, KilledSweepResumesWithExactlyTheExpectedRows) {
@@ -85,7 +85,7 @@ TEST(SweepCli, KilledSweepResumesWithExactlyTheExpectedRows) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!std::filesystem::exists(db)) continue;
     try {
-      stored = ResultStore::open_existing(db).finished_run_ids().size();
+      stored = ResultStore::open_existing(db, {.check_integrity = false}).run_ids().size();
     } catch (const std::exception&) {
       // The database may not have its schema yet.
     }
@@ -94,7 +94,7 @@ TEST(SweepCli, KilledSweepResumesWithExactlyTheExpectedRows) {
   int status = 0;
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed; make it longer";
-  const std::size_t before_resume = ResultStore::open_existing(db).finished_run_ids().size();
+  const std::size_t before_resume = ResultStore::open_existing(db).run_ids().size();
   ASSERT_GE(before_resume, 2u);
   ASSERT_LT(before_resume, kRuns);
 
@@ -103,12 +103,9 @@ TEST(SweepCli, KilledSweepResumesWithExactlyTheExpectedRows) {
   EXPECT_THAT(resumed.out, HasSubstr(std::to_string(before_resume) + " were already there"));
 
   const ResultStore store = ResultStore::open_existing(db);
-  const auto ids = store.finished_run_ids();
+  const auto ids = store.run_ids();
   ASSERT_EQ(ids.size(), kRuns);
-  for (std::size_t i = 0; i < kRuns; ++i) {
-    EXPECT_EQ(ids[i], i);
-    EXPECT_EQ(store.load_series(i).size(), 200u) << "run " << i;
-  }
+  for (const std::string& id : ids) EXPECT_EQ(store.load_series(id).size(), 200u) << "run " << id;
   // A third start has nothing left to do.
   EXPECT_THAT(run_command(command).out, HasSubstr("24 were already there, 0 run now"));
 }
@@ -119,8 +116,9 @@ TEST(SweepCli, ADatabaseOfAnotherConfigIsRefused) {
   const auto config = write_config(dir, kStudy);
   ASSERT_EQ(run_mcswarm({"sweep", "--config", config.string(), "--db", db.string(), "--duration", "2"}).exit_code, 0);
   const auto result = run_mcswarm({"sweep", "--config", config.string(), "--db", db.string(), "--duration", "3"});
-  EXPECT_NE(result.exit_code, 0);
-  EXPECT_THAT(result.err, HasSubstr("different configuration"));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.err, HasSubstr("belongs to a study with another base config"));
+  EXPECT_THAT(result.err, HasSubstr("duration_s"));
 }
 
 TEST(SweepCli, BadArgumentsAreClearErrors) {

@@ -37,10 +37,10 @@ TEST_P(RunBatchJobs, EverySpecReachesTheSinkExactlyOnceWithItsSpec) {
   const auto specs = small_sweep();
   std::vector<std::size_t> seen;
   const BatchOutcome outcome = run_batch(specs, {.jobs = GetParam()}, quick_run, [&](const RunRecord& record) {
-    EXPECT_EQ(record.spec, specs[record.spec.run_id]);
+    EXPECT_EQ(record.spec, specs[record.spec.position]);
     EXPECT_EQ(record.series.size(), 5U);
     EXPECT_GE(record.wall_seconds, 0.0);
-    seen.push_back(record.spec.run_id);
+    seen.push_back(record.spec.position);
   });
   EXPECT_EQ(outcome.finished, specs.size());
   EXPECT_FALSE(outcome.cancelled);
@@ -79,14 +79,14 @@ TEST(RunBatch, AFailedRunIsReportedWithItsKeyAfterTheOthersAreStored) {
   const auto specs = small_sweep();
   std::vector<std::size_t> stored;
   const auto run = [](const RunSpec& spec) {
-    if (spec.run_id == 3) throw std::runtime_error("the arena has no free cell");
+    if (spec.position == 3) throw std::runtime_error("the arena has no free cell");
     return quick_run(spec);
   };
   const std::string message = failure_of([&] {
-    run_batch(specs, {.jobs = 1}, run, [&](const RunRecord& record) { stored.push_back(record.spec.run_id); });
+    run_batch(specs, {.jobs = 1}, run, [&](const RunRecord& record) { stored.push_back(record.spec.position); });
   });
   // One worker takes the specs in order: 0, 1, 2 are stored, 3 fails, and no further run starts.
-  EXPECT_EQ(message, "run 3 (" + specs[3].key() + ") failed: the arena has no free cell");
+  EXPECT_EQ(message, "run #3 (" + specs[3].key() + ") failed: the arena has no free cell");
   EXPECT_EQ(stored, (std::vector<std::size_t>{0, 1, 2}));
 }
 
@@ -97,18 +97,18 @@ TEST(RunBatch, SeveralFailuresAreCounted) {
     ++started;
     // Both workers' first runs fail; each waits for the other to have started, so both fail.
     while (started.load() < 2) std::this_thread::yield();
-    throw Error(fmt::format("bad {}", spec.run_id));
+    throw Error(fmt::format("bad {}", spec.position));
   };
   const std::string message = failure_of([&] { run_batch(specs, {.jobs = 2}, run, [](const RunRecord&) {}); });
   EXPECT_THAT(message, HasSubstr(") failed: bad "));
-  EXPECT_THAT(message, HasSubstr("(and 1 more runs failed)"));
+  EXPECT_THAT(message, HasSubstr("(and 1 more failures)"));
 }
 
 TEST(RunBatch, AFailingSinkIsReportedAsNotStored) {
   const auto specs = small_sweep();
   const std::string message =
       failure_of([&] { run_batch(specs, {.jobs = 1}, quick_run, [](const RunRecord&) { throw Error("disk full"); }); });
-  EXPECT_EQ(message, "run 0 (" + specs[0].key() + ") could not be stored: disk full");
+  EXPECT_EQ(message, "run #0 (" + specs[0].key() + ") could not be stored: disk full");
 }
 
 TEST(RunBatch, CancellationFinishesTheRunInProgressAndStartsNoOther) {
@@ -116,11 +116,11 @@ TEST(RunBatch, CancellationFinishesTheRunInProgressAndStartsNoOther) {
   std::atomic<bool> cancel{false};
   std::vector<std::size_t> stored;
   const auto run = [&](const RunSpec& spec) {
-    if (spec.run_id == 2) cancel = true;  // as if SIGINT arrived during run 2
+    if (spec.position == 2) cancel = true;  // as if SIGINT arrived during run 2
     return quick_run(spec);
   };
   const BatchOutcome outcome = run_batch(specs, {.jobs = 1, .cancel = &cancel}, run,
-                                         [&](const RunRecord& record) { stored.push_back(record.spec.run_id); });
+                                         [&](const RunRecord& record) { stored.push_back(record.spec.position); });
   EXPECT_TRUE(outcome.cancelled);
   EXPECT_EQ(outcome.finished, 3U);
   EXPECT_EQ(stored, (std::vector<std::size_t>{0, 1, 2}));
@@ -137,7 +137,7 @@ TEST(RunBatch, AlreadyCancelledRunsNothing) {
 }
 
 TEST(RunBatch, NoSpecsIsNotCancelled) {
-  const BatchOutcome outcome = run_batch({}, {}, quick_run, [](const RunRecord&) {});
+  const BatchOutcome outcome = run_batch(std::vector<RunSpec>{}, {}, quick_run, [](const RunRecord&) {});
   EXPECT_EQ(outcome.finished, 0U);
   EXPECT_FALSE(outcome.cancelled);
 }
@@ -155,23 +155,67 @@ TEST(RunBatch, CountsEveryStoredRunInTheProgressAndFinishesIt) {
   EXPECT_THAT(out.str(), HasSubstr("done in"));
 }
 
+TEST(RunBatch, ARunWithAnIdIsNamedByIt) {
+  auto specs = small_sweep();
+  specs[0].run_id = "0123456789abcdef";
+  const std::string message = failure_of(
+      [&] { run_batch({specs[0]}, {.jobs = 1}, quick_run, [](const RunRecord&) { throw Error("disk full"); }); });
+  EXPECT_EQ(message, "run 0123456789abcdef (" + specs[0].key() + ") could not be stored: disk full");
+}
+
+// A source that says "ask again later" makes the asking thread wait, without holding the others
+// back, until it hands out a run or says it has none left.
+TEST(RunBatchSource, AThreadToldToAskLaterWaitsAndTheOthersKeepStoring) {
+  const auto specs = small_sweep();
+  std::size_t next = 0;
+  int later = 0;
+  const SpecSource source = [&]() -> SourceAnswer {
+    if (next == 5 && later < 3) {  // the 6th run is held by "another process" for three requests
+      ++later;
+      return {.spec = std::nullopt, .exhausted = false};
+    }
+    if (next == specs.size()) return {.spec = std::nullopt, .exhausted = true};
+    return {.spec = specs[next++], .exhausted = false};
+  };
+  std::vector<std::size_t> stored;
+  const BatchOutcome outcome = run_batch(source, {.jobs = 2, .retry_interval_s = 0.01}, quick_run,
+                                         [&](const RunRecord& record) { stored.push_back(record.spec.position); });
+  EXPECT_EQ(outcome.finished, specs.size());
+  EXPECT_FALSE(outcome.cancelled);
+  EXPECT_GE(later, 3);
+  std::sort(stored.begin(), stored.end());
+  for (std::size_t i = 0; i < stored.size(); ++i) EXPECT_EQ(stored[i], i);
+}
+
+TEST(RunBatchSource, AFailingSourceStopsTheBatchWithItsMessage) {
+  const auto specs = small_sweep();
+  std::size_t next = 0;
+  const SpecSource source = [&]() -> SourceAnswer {
+    if (next == 2) throw Error("the store is locked");
+    return {.spec = specs[next++], .exhausted = false};
+  };
+  std::size_t stored = 0;
+  EXPECT_EQ(failure_of([&] { run_batch(source, {.jobs = 1}, quick_run, [&](const RunRecord&) { ++stored; }); }),
+            "handing out runs failed: the store is locked");
+  EXPECT_EQ(stored, 2U);
+}
+
 // The determinism guarantee of `mcswarm sweep --jobs N`: workers finish runs in different orders,
 // but ids come from the expansion and the export sorts by them, so the files are byte-identical.
 TEST(RunBatch, ExportedResultsAreIdenticalForOneAndTwoJobs) {
   const testing::TempDir dir;
-  const auto specs = expand_sweep(testing::paper_axes({0.125, 1.0}, 4));  // 32 runs
-  const ExperimentIdentity identity{"[radio.link]\nk = 1.0\n", "test", describe_sweep({})};
+  const auto specs = testing::identified_sweep(testing::paper_axes({0.125, 1.0}, 4));  // 32 runs
   const auto sweep_into = [&](const std::string& name, unsigned jobs) {
-    ResultStore store = ResultStore::open(dir / (name + ".sqlite"), identity);
+    ResultStore store = ResultStore::open_study(dir / (name + ".sqlite"), testing::synthetic_study());
     // Uneven run times make the completion order differ between the two pools.
     const auto run = [](const RunSpec& spec) {
-      std::this_thread::sleep_for(std::chrono::microseconds((spec.run_id * 7919) % 2000));
+      std::this_thread::sleep_for(std::chrono::microseconds((spec.position * 7919) % 2000));
       return testing::synthetic_run(spec, 60);
     };
     std::vector<std::size_t> order;
     run_batch(specs, {.jobs = jobs}, run, [&](const RunRecord& record) {
-      store.write_run(record);
-      order.push_back(record.spec.run_id);
+      store.write_run(record, testing::synthetic_config(record.spec));
+      order.push_back(record.spec.position);
     });
     store.export_csv(dir / name);
     return order;

@@ -50,8 +50,8 @@ class PlotScript : public ::testing::Test {
                                       {"radio.link.k", {0.125, 1.0}},
                                       SweepAxis::integers("arena.seed", 1, 3)};
     const auto path = dir_ / "small.sqlite";
-    ResultStore store = ResultStore::open(path, {"[radio.link]\nk = 1.0\n", "test", describe_sweep(axes)});
-    for (const RunSpec& spec : expand_sweep(axes)) store.write_run(testing::synthetic_run(spec, 100));
+    ResultStore store = ResultStore::open_study(path, testing::synthetic_study());
+    for (const RunSpec& spec : testing::identified_sweep(axes)) testing::store_synthetic(store, spec, 100);
     store.set_meta("link.pdr_max", "0.95");  // and no link.d0: the script must say it uses 0.5
     return path;
   }
@@ -112,7 +112,7 @@ TEST_F(PlotScript, FailsClearlyWithoutResults) {
   EXPECT_THAT(stderr_text(), HasSubstr("missing.sqlite: no such result database"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "missing.sqlite"));
 
-  { (void)ResultStore::open(dir_ / "empty.sqlite", {"a = 1", "test", ""}); }
+  { (void)ResultStore::open_study(dir_ / "empty.sqlite", testing::synthetic_study()); }
   EXPECT_EQ(plot("--db " + (dir_ / "empty.sqlite").string() + " --out " + (dir_ / "out").string()), 1);
   EXPECT_THAT(stderr_text(), HasSubstr("empty.sqlite has no finished runs"));
 }

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "mcswarm/core/version.hpp"
+#include "mcswarm/experiment/result_store.hpp"
 #include "mcswarm/experiment/sweep.hpp"
 
 namespace mcswarm::testing {
@@ -27,9 +29,31 @@ inline std::vector<SweepAxis> paper_axes(std::vector<double> ks, std::int64_t se
   return {policies, k, SweepAxis::integers("arena.seed", 1, seeds)};
 }
 
+/// A stand-in for a run's effective config: its assignments as dotted TOML keys, one per line
+/// (`explorer.cohesion = "none"`), under a fixed study table.
+inline std::string synthetic_config(const RunSpec& spec) {
+  std::string text = "study.name = \"synthetic\"\n";
+  for (const Assignment& assignment : spec.assignments) text += assignment.key + " = " + toml_literal(assignment.value) + "\n";
+  return text;
+}
+
+/// The study identity the synthetic runs belong to.
+inline StudyIdentity synthetic_study(int behaviour_version = kBehaviourVersion) {
+  return {"study.name = \"synthetic\"\n", behaviour_version, "test"};
+}
+
+/// `specs` with their run ids, as a study identifies them (from synthetic_config).
+inline std::vector<RunSpec> identified(std::vector<RunSpec> specs, int behaviour_version = kBehaviourVersion) {
+  for (RunSpec& spec : specs) spec.run_id = run_id_for(synthetic_config(spec), behaviour_version);
+  return specs;
+}
+
+/// The axes' runs, identified.
+inline std::vector<RunSpec> identified_sweep(const std::vector<SweepAxis>& axes) { return identified(expand_sweep(axes)); }
+
 /// A run whose every value is a function of its spec, like a deterministic simulation's: policy,
 /// k and seed come from the axes above (or "none", 1, 0 when not swept), and sample s (1-based) has
-/// coverage s / (seconds + run_id + 1), a value with a long binary expansion that a lossy format
+/// coverage s / (seconds + position + 1), a value with a long binary expansion that a lossy format
 /// would not reproduce.
 inline RunRecord synthetic_run(const RunSpec& spec, std::size_t seconds = 1200) {
   RunRecord record;
@@ -40,21 +64,26 @@ inline RunRecord synthetic_run(const RunSpec& spec, std::size_t seconds = 1200) 
   record.policy = policy != nullptr ? std::get<std::string>(*policy) : "none";
   record.k = k != nullptr ? std::get<double>(*k) : 1.0;
   record.seed = seed != nullptr ? static_cast<std::uint64_t>(std::get<std::int64_t>(*seed)) : 0;
-  const auto id = static_cast<double>(spec.run_id);
+  const auto id = static_cast<double>(spec.position);
   for (std::size_t s = 1; s <= seconds; ++s) {
     const auto t = static_cast<double>(s);
     SecondSample sample;
     sample.time_s = t;
     sample.coverage = t / (static_cast<double>(seconds) + id + 1.0);
     sample.coverage_union = sample.coverage * 0.9;
-    sample.hi_fraction = static_cast<double>((s * 7 + spec.run_id) % 11) / 10.0 * (record.k > 0.3 ? 0.9 : 0.2);
-    sample.messages_sent = s * 10 + spec.run_id;
+    sample.hi_fraction = static_cast<double>((s * 7 + spec.position) % 11) / 10.0 * (record.k > 0.3 ? 0.9 : 0.2);
+    sample.messages_sent = s * 10 + spec.position;
     sample.messages_confirmed = s * 8;
-    sample.messages_expired = spec.run_id;
+    sample.messages_expired = spec.position;
     sample.false_occupied = s % 3;
     record.series.push_back(sample);
   }
   return record;
+}
+
+/// Stores the synthetic run of `spec` (identified) in `store`; what write_run returns.
+inline bool store_synthetic(ResultStore& store, const RunSpec& spec, std::size_t seconds = 1200) {
+  return store.write_run(synthetic_run(spec, seconds), synthetic_config(spec));
 }
 
 /// A fresh directory under the system's temporary directory, removed with everything in it.

@@ -36,7 +36,7 @@ TEST(ExpandSweep, FirstAxisVariesSlowestAndIdsArePositions) {
   // id 9 = 1 * 6 + 1 * 2 + 1: mixed, 0.25, seed 2.
   EXPECT_EQ(runs[9].key(), "explorer.cohesion=mixed;radio.link.k=0.25;arena.seed=2");
   EXPECT_EQ(runs[11].key(), "explorer.cohesion=mixed;radio.link.k=1;arena.seed=2");
-  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].run_id, i);
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].position, i);
 }
 
 TEST(ExpandSweep, LawEveryCombinationExactlyOnceWithDistinctKeys) {
@@ -60,7 +60,8 @@ TEST(ExpandSweep, IsStableAcrossCalls) {
 TEST(ExpandSweep, NoAxesIsOneRunOfTheConfigAsWritten) {
   const auto runs = expand_sweep({});
   ASSERT_EQ(runs.size(), 1U);
-  EXPECT_EQ(runs[0].run_id, 0U);
+  EXPECT_EQ(runs[0].position, 0U);
+  EXPECT_TRUE(runs[0].run_id.empty());
   EXPECT_TRUE(runs[0].assignments.empty());
   EXPECT_EQ(runs[0].key(), "");
 }

@@ -25,35 +25,56 @@ std::string current_exception_message() {
   }
 }
 
-}  // namespace
-
-unsigned resolve_jobs(unsigned jobs) {
-  if (jobs > 0) return jobs;
-  return std::max(1u, std::thread::hardware_concurrency());
+// "run 3f2a... (explorer.cohesion=mixed;experiment.seed=4)": how messages name a run.
+std::string describe_run(const RunSpec& spec) {
+  const std::string id = spec.run_id.empty() ? fmt::format("#{}", spec.position) : spec.run_id;
+  return fmt::format("run {} ({})", id, spec.key());
 }
 
-BatchOutcome run_batch(const std::vector<RunSpec>& specs, const BatchOptions& options, const RunFunction& run,
-                       const RecordSink& sink, ProgressReporter* progress) {
-  std::atomic<std::size_t> next{0};
+BatchOutcome run_pool(const SpecSource& source, std::size_t threads, const BatchOptions& options,
+                      const RunFunction& run, const RecordSink& sink, ProgressReporter* progress) {
   std::atomic<bool> failed{false};
-  std::mutex mutex;  // guards the sink, the progress reporter and everything below
+  std::mutex mutex;  // guards the source, the sink, the progress reporter and everything below
   std::size_t finished = 0;
+  bool exhausted = false;
   std::optional<std::string> first_failure;
   std::size_t failures = 0;
 
-  const auto should_stop = [&] { return failed.load() || (options.cancel != nullptr && options.cancel->load()); };
+  const auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
+  const auto should_stop = [&] { return failed.load() || cancelled(); };
+  const auto record_failure = [&](std::string message) {  // with the mutex held
+    failed = true;
+    ++failures;
+    if (!first_failure) first_failure = std::move(message);
+  };
+  const auto retry_interval = std::chrono::duration<double>(options.retry_interval_s);
 
   const auto work = [&] {
     while (!should_stop()) {
-      const std::size_t index = next.fetch_add(1);
-      if (index >= specs.size()) return;
-      const RunSpec& spec = specs[index];
+      std::optional<RunSpec> spec;
+      {
+        const std::lock_guard lock(mutex);
+        if (exhausted || should_stop()) return;
+        try {
+          SourceAnswer answer = source();
+          spec = std::move(answer.spec);
+          if (!spec && answer.exhausted) exhausted = true;
+        } catch (...) {
+          record_failure(fmt::format("handing out runs failed: {}", current_exception_message()));
+          return;
+        }
+        if (exhausted) return;
+      }
+      if (!spec) {
+        std::this_thread::sleep_for(retry_interval);
+        continue;
+      }
       const char* stage = "failed";
       try {
         const auto started = std::chrono::steady_clock::now();
-        RunRecord record = run(spec);
+        RunRecord record = run(*spec);
         record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        record.spec = spec;
+        record.spec = *spec;
         stage = "could not be stored";
         const std::lock_guard lock(mutex);
         sink(record);
@@ -62,15 +83,12 @@ BatchOutcome run_batch(const std::vector<RunSpec>& specs, const BatchOptions& op
       } catch (...) {
         const std::string message = current_exception_message();
         const std::lock_guard lock(mutex);
-        failed = true;
-        ++failures;
-        if (!first_failure) first_failure = fmt::format("run {} ({}) {}: {}", spec.run_id, spec.key(), stage, message);
+        record_failure(fmt::format("{} {}: {}", describe_run(*spec), stage, message));
       }
     }
   };
 
   {
-    const auto threads = std::min<std::size_t>(resolve_jobs(options.jobs), specs.size());
     std::vector<std::jthread> pool;
     pool.reserve(threads);
     for (std::size_t i = 0; i < threads; ++i) pool.emplace_back(work);
@@ -78,10 +96,35 @@ BatchOutcome run_batch(const std::vector<RunSpec>& specs, const BatchOptions& op
 
   if (progress != nullptr) progress->finish();
   if (first_failure) {
-    if (failures > 1) fail("{} (and {} more runs failed)", *first_failure, failures - 1);
-    fail("{}", *first_failure);
+    if (failures > 1) fail_runtime("{} (and {} more failures)", *first_failure, failures - 1);
+    fail_runtime("{}", *first_failure);
   }
-  return {finished, finished < specs.size()};
+  return {finished, !exhausted && cancelled()};
+}
+
+}  // namespace
+
+unsigned resolve_jobs(unsigned jobs) {
+  if (jobs > 0) return jobs;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+BatchOutcome run_batch(const SpecSource& source, const BatchOptions& options, const RunFunction& run,
+                       const RecordSink& sink, ProgressReporter* progress) {
+  return run_pool(source, resolve_jobs(options.jobs), options, run, sink, progress);
+}
+
+BatchOutcome run_batch(const std::vector<RunSpec>& specs, const BatchOptions& options, const RunFunction& run,
+                       const RecordSink& sink, ProgressReporter* progress) {
+  std::size_t next = 0;
+  const SpecSource source = [&]() -> SourceAnswer {
+    if (next == specs.size()) return {.spec = std::nullopt, .exhausted = true};
+    return {.spec = specs[next++], .exhausted = false};
+  };
+  const std::size_t threads = std::min<std::size_t>(resolve_jobs(options.jobs), specs.size());
+  BatchOutcome outcome = run_pool(source, threads, options, run, sink, progress);
+  outcome.cancelled = outcome.cancelled && outcome.finished < specs.size();  // cancelled after the last run: done
+  return outcome;
 }
 
 }  // namespace mcswarm

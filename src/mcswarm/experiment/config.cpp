@@ -357,4 +357,14 @@ Assignment parse_assignment(std::string_view text) {
   fail("'{}': only booleans, numbers and strings can be assigned", text);
 }
 
+// Placeholder until the config stream's canonical form (defaults filled in) lands: the resolved
+// document with the run's assignments applied and the sweep table removed.
+std::string effective_config_text(const ConfigSource& source, std::span<const Assignment> run_assignments) {
+  toml::table document = parse_document(source, run_assignments);
+  document.erase("sweep");
+  std::ostringstream out;
+  out << document;
+  return out.str();
+}
+
 }  // namespace mcswarm

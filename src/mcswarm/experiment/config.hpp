@@ -47,6 +47,13 @@ ExperimentConfig parse_config(const ConfigSource& source, std::span<const Assign
 /// mean the same experiment give the same text. This is what a result store records as the config.
 std::string resolved_config_text(const ConfigSource& source);
 
+/// The canonical text of one run's effective config: the document after its overrides and then
+/// `run_assignments`, with the [sweep] table removed, re-serialised as TOML (keys sorted, comments
+/// and layout dropped). Two runs that mean the same thing give the same text; with the behaviour
+/// version it is a run's identity in a result store (experiment/result_store.hpp). With no
+/// assignments it is a study's base config.
+std::string effective_config_text(const ConfigSource& source, std::span<const Assignment> run_assignments);
+
 /// Parses `key=value` as given to --set (value as TOML, or a bare word taken as a string).
 Assignment parse_assignment(std::string_view text);
 

@@ -1,127 +1,232 @@
 #include "mcswarm/experiment/result_store.hpp"
 
 #include <fmt/format.h>
-#include <sqlite3.h>
-#include <toml++/toml.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <fstream>
-#include <limits>
+#include <bit>
 #include <sstream>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 
+#include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/experiment/result_store_internal.hpp"
+#include "mcswarm/experiment/result_store_sqlite.hpp"
 
 namespace mcswarm {
+
+using store_detail::Database;
+using store_detail::OpenMode;
+using store_detail::Statement;
+using store_detail::to_sql_integer;
+using store_detail::write_transaction;
+
 namespace {
 
-constexpr std::string_view kSchemaVersion = "1";
-constexpr std::array<std::string_view, 5> kIdentityKeys{"schema_version", "config_text", "config_hash",
-                                                        "program_version", "sweep_description"};
-// Another writer (a second `mcswarm sweep` on the same file, or a reader checkpointing) holds the
-// lock for at most one run's transaction, which is milliseconds; a minute means something is wrong.
-constexpr int kBusyTimeoutMs = 60'000;
+constexpr std::string_view kSchemaVersion = "2";
+constexpr std::array<std::string_view, 4> kIdentityKeys{"schema_version", "config_text", "config_hash", "created_by"};
 
 static_assert(kMetricColumns[0].name == "time_s", "the series primary key is (run_id, time_s)");
-
-// --- Thin RAII wrappers over the SQLite C API; every failure becomes an Error naming the file. ---
-
-class Database {
- public:
-  // SQLITE_OPEN_NOMUTEX: a connection is used by one thread at a time (the batch runner's sink),
-  // so SQLite's per-call locking would only cost time.
-  Database(const std::filesystem::path& path, int flags) : path_(path) {
-    const int rc = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
-    if (rc != SQLITE_OK) {
-      const std::string message = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
-      sqlite3_close_v2(db_);
-      fail("{}: cannot open the database: {}", path.string(), message);
-    }
-    sqlite3_extended_result_codes(db_, 1);
-  }
-  Database(const Database&) = delete;
-  Database& operator=(const Database&) = delete;
-  ~Database() { sqlite3_close_v2(db_); }
-
-  [[nodiscard]] sqlite3* get() const { return db_; }
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-
-  [[noreturn]] void fail_sqlite(std::string_view what) const {
-    fail("{}: SQLite error while {}: {}", path_.string(), what, sqlite3_errmsg(db_));
-  }
-
-  void exec(const std::string& sql, std::string_view what) const {
-    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) fail_sqlite(what);
-  }
-
- private:
-  std::filesystem::path path_;
-  sqlite3* db_ = nullptr;
-};
-
-class Statement {
- public:
-  Statement(const Database& db, std::string_view sql, std::string what) : db_(&db), what_(std::move(what)) {
-    if (sqlite3_prepare_v3(db.get(), sql.data(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT, &stmt_,
-                           nullptr) != SQLITE_OK)
-      db.fail_sqlite(fmt::format("preparing the statement for {}", what_));
-  }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-  ~Statement() { sqlite3_finalize(stmt_); }
-
-  void bind(int index, double value) { check(sqlite3_bind_double(stmt_, index, value)); }
-  void bind(int index, std::int64_t value) { check(sqlite3_bind_int64(stmt_, index, value)); }
-  void bind(int index, std::string_view text) {
-    check(sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT));
-  }
-
-  /// Steps once: true if a row is available, false when done.
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    last_error_ = sqlite3_extended_errcode(db_->get());
-    db_->fail_sqlite(what_);
-  }
-  /// Steps a statement that returns no rows, then resets it for the next use.
-  void run() {
-    while (step()) {
-    }
-    reset();
-  }
-  /// Makes the statement ready to run again. Bindings are kept: every use binds every parameter.
-  void reset() { sqlite3_reset(stmt_); }
-
-  [[nodiscard]] double column_double(int index) const { return sqlite3_column_double(stmt_, index); }
-  [[nodiscard]] std::int64_t column_int64(int index) const { return sqlite3_column_int64(stmt_, index); }
-  [[nodiscard]] std::string column_text(int index) const {
-    const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, index));
-    return text == nullptr ? std::string()
-                           : std::string(text, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, index)));
-  }
-  /// The extended result code of the last failed step (e.g. SQLITE_CONSTRAINT_PRIMARYKEY).
-  [[nodiscard]] int last_error() const { return last_error_; }
-
- private:
-  void check(int rc) const {
-    if (rc != SQLITE_OK) db_->fail_sqlite(fmt::format("binding a value for {}", what_));
-  }
-
-  const Database* db_;
-  std::string what_;
-  sqlite3_stmt* stmt_ = nullptr;
-  int last_error_ = SQLITE_OK;
-};
 
 // --- Schema, generated from kMetricColumns so the column set is spelled once. ---
 
 std::string_view sql_type(const MetricColumn& column) {
   return std::holds_alternative<double SecondSample::*>(column.member) ? "REAL" : "INTEGER";
 }
+
+std::string schema_sql() {
+  std::string series = "CREATE TABLE series (run_id TEXT NOT NULL REFERENCES runs(run_id)";
+  for (const MetricColumn& column : kMetricColumns)
+    series += fmt::format(", {} {} NOT NULL", column.name, sql_type(column));
+  series += ", PRIMARY KEY (run_id, time_s)) WITHOUT ROWID;\n";
+  return "CREATE TABLE meta (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL) WITHOUT ROWID;\n"
+         "CREATE TABLE runs (run_id TEXT PRIMARY KEY NOT NULL, policy TEXT NOT NULL, k REAL NOT NULL,"
+         " seed INTEGER NOT NULL, behaviour_version INTEGER NOT NULL, program_version TEXT NOT NULL,"
+         " config TEXT NOT NULL, wall_seconds REAL NOT NULL,"
+         " finished_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));\n"
+         "CREATE TABLE owners (owner TEXT PRIMARY KEY NOT NULL, host TEXT NOT NULL, machine TEXT NOT NULL,"
+         " pid INTEGER NOT NULL, process_start TEXT NOT NULL, heartbeat REAL NOT NULL,"
+         " started_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));\n"
+         "CREATE TABLE claims (run_id TEXT PRIMARY KEY NOT NULL, owner TEXT NOT NULL,"
+         " claimed_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));\n"
+         "CREATE INDEX claims_by_owner ON claims (owner);\n" +
+         series;
+}
+
+std::string hash_text(std::uint64_t hash) { return fmt::format("{:016x}", hash); }
+
+std::optional<std::string> read_meta(const Database& db, std::string_view key) {
+  Statement select(db, "SELECT value FROM meta WHERE key = ?", "reading the meta table");
+  select.bind(1, key);
+  if (!select.step()) return std::nullopt;
+  return select.column_text(0);
+}
+
+std::size_t table_count(const Database& db) {
+  Statement count(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'table'", "reading the schema");
+  count.step();
+  return static_cast<std::size_t>(count.column_int64(0));
+}
+
+// PRAGMA quick_check: the b-trees, their pages and records are well formed (O(size), no index
+// cross-checks). Its first few complaints go into the message.
+void check_integrity(const Database& db) {
+  Statement check(db, "PRAGMA quick_check(5)", "checking the database (quick_check)");
+  std::vector<std::string> problems;
+  while (check.step()) {
+    std::string line = check.column_text(0);
+    if (line != "ok") problems.push_back(std::move(line));
+  }
+  if (problems.empty()) return;
+  std::string list;
+  for (const std::string& problem : problems) list += "\n  " + problem;
+  fail(
+      "{} is damaged: SQLite's quick_check found{}\nIf it was copied while a sweep was writing it, copy it again "
+      "together with its -wal file, or after the sweep finished; otherwise restore a backup, or remove it and run the "
+      "sweep again",
+      db.path().string(), list);
+}
+
+// Fails unless `db` has this program's schema.
+void check_schema(const Database& db) {
+  const std::string name = db.path().string();
+  if (table_count(db) == 0) fail("{} is not an mcswarm result store (it has no tables)", name);
+  Statement has_meta(db, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = 'meta'", "reading the schema");
+  if (!has_meta.step()) fail("{} is not an mcswarm result store (it has no meta table)", name);
+  const auto version = read_meta(db, "schema_version");
+  if (!version) fail("{} is not an mcswarm result store (its meta table has no schema_version)", name);
+  if (*version == "1")
+    fail(
+        "{} is a result store of schema version 1 (mcswarm 0.1, runs numbered by their place in the sweep); this "
+        "program reads version 2 (runs identified by their config): run the sweep into a new --db, or export this "
+        "one with mcswarm 0.1",
+        name);
+  if (*version != kSchemaVersion)
+    fail("{} has result schema version {}, this program reads version {}; use an mcswarm of that schema", name,
+         *version, kSchemaVersion);
+}
+
+// "line 12: the store has 'k = 0.5', this config has 'k = 0.25'" for the first differing line.
+std::string first_difference(const std::string& stored, const std::string& current) {
+  std::istringstream a(stored);
+  std::istringstream b(current);
+  std::string line_a;
+  std::string line_b;
+  for (std::size_t line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(b, line_b));
+    if (!more_a && !more_b) return "the texts differ only in line endings";
+    if (!more_a || !more_b || line_a != line_b)
+      return fmt::format("line {} of the canonical config: the store has '{}', this config has '{}'", line,
+                         more_a ? line_a : "(end)", more_b ? line_b : "(end)");
+  }
+}
+
+void check_study(const Database& db, const StudyIdentity& identity) {
+  const std::string stored_hash = read_meta(db, "config_hash").value_or("(none)");
+  const std::string hash = hash_text(fnv1a64(identity.config_text));
+  if (stored_hash == hash) return;
+  const std::string stored_text = read_meta(db, "config_text").value_or("");
+  fail(
+      "{} belongs to a study with another base config (hash {}, this one {}): {}.\nA study's base config is "
+      "fixed and its sweep can grow: to add runs that differ in this key, make it a sweep axis ([[sweep.axes]]); "
+      "or use another --db",
+      db.path().string(), stored_hash, hash, first_difference(stored_text, identity.config_text));
+}
+
+std::map<int, std::size_t> read_behaviour_versions(const Database& db) {
+  Statement select(db, "SELECT behaviour_version, count(*) FROM runs GROUP BY behaviour_version",
+                   "reading the behaviour versions");
+  std::map<int, std::size_t> versions;
+  while (select.step())
+    versions[static_cast<int>(select.column_int64(0))] = static_cast<std::size_t>(select.column_int64(1));
+  return versions;
+}
+
+std::string describe_versions(const std::map<int, std::size_t>& versions) {
+  std::string text;
+  for (const auto& [version, count] : versions) {
+    if (!text.empty()) text += ", ";
+    text += fmt::format("{} runs of behaviour version {}", count, version);
+  }
+  return text;
+}
+
+void check_versions(const Database& db, int behaviour_version) {
+  const auto versions = read_behaviour_versions(db);
+  std::map<int, std::size_t> others = versions;
+  others.erase(behaviour_version);
+  if (others.empty()) return;
+  fail(
+      "{} holds {}; this program computes behaviour version {}, and a study does not mix behaviour versions "
+      "unless asked: use another --db, or --allow-mixed-versions to add version-{} runs beside the others (exports "
+      "and plots then take both; select with --where behaviour_version=N)",
+      db.path().string(), describe_versions(versions), behaviour_version, behaviour_version);
+}
+
+void create_schema(const Database& db, const StudyIdentity& identity) {
+  db.exec(schema_sql(), "creating the schema");
+  Statement insert(db, "INSERT INTO meta (key, value) VALUES (?, ?)", "writing the meta table");
+  const std::array<std::pair<std::string_view, std::string>, 4> entries{{
+      {"schema_version", std::string(kSchemaVersion)},
+      {"config_text", identity.config_text},
+      {"config_hash", hash_text(fnv1a64(identity.config_text))},
+      {"created_by", identity.program_version},
+  }};
+  for (const auto& [key, value] : entries) {
+    insert.bind(1, key);
+    insert.bind(2, value);
+    insert.run();
+  }
+}
+
+bool writable(const std::filesystem::path& path) { return access(path.c_str(), W_OK) == 0; }
+
+std::filesystem::path wal_path(const std::filesystem::path& path) { return path.string() + "-wal"; }
+
+bool file_with_content(const std::filesystem::path& path) {
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error) && std::filesystem::file_size(path, error) > 0;
+}
+
+bool is_wal_mode(const Database& db) {
+  Statement mode(db, "PRAGMA journal_mode", "reading the journal mode");
+  return mode.step() && mode.column_text(0) == "wal";
+}
+
+std::int64_t owner_count(const Database& db) {
+  Statement count(db, "SELECT count(*) FROM owners", "reading the owners");
+  count.step();
+  return count.column_int64(0);
+}
+
+std::string copied_without_log_warning(const std::filesystem::path& path) {
+  return fmt::format(
+      "{} lists sweeps that were writing it but has no -wal file beside it: it was probably copied without its "
+      "write-ahead log, so the runs committed after its last checkpoint are missing from this copy (a sweep on it "
+      "redoes them). Copy a store together with its -wal file, or after the sweep finished",
+      path.string());
+}
+
+void bind_sample(Statement& insert, int first, const SecondSample& row) {
+  int index = first;
+  for (const MetricColumn& column : kMetricColumns) {
+    std::visit(
+        [&](auto member) {
+          if constexpr (std::is_same_v<decltype(member), double SecondSample::*>)
+            insert.bind(index, row.*member);
+          else
+            insert.bind(index, to_sql_integer(row.*member, column.name));
+        },
+        column.member);
+    ++index;
+  }
+}
+
+}  // namespace
+
+namespace store_detail {
 
 std::string series_column_list() {
   std::string list;
@@ -132,22 +237,6 @@ std::string series_column_list() {
   return list;
 }
 
-std::string schema_sql() {
-  std::string series = "CREATE TABLE series (run_id INTEGER NOT NULL REFERENCES runs(run_id)";
-  for (const MetricColumn& column : kMetricColumns)
-    series += fmt::format(", {} {} NOT NULL", column.name, sql_type(column));
-  series += ", PRIMARY KEY (run_id, time_s)) WITHOUT ROWID;\n";
-  return "CREATE TABLE meta (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL) WITHOUT ROWID;\n"
-         "CREATE TABLE runs (run_id INTEGER PRIMARY KEY, run_key TEXT NOT NULL UNIQUE, policy TEXT NOT NULL,"
-         " k REAL NOT NULL, seed INTEGER NOT NULL, wall_seconds REAL NOT NULL,"
-         " finished_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));\n"
-         // value has no declared type, so SQLite keeps each value's own type (integer, real, text).
-         "CREATE TABLE assignments (run_id INTEGER NOT NULL REFERENCES runs(run_id), position INTEGER NOT NULL,"
-         " key TEXT NOT NULL, type TEXT NOT NULL, value NOT NULL, PRIMARY KEY (run_id, position)) WITHOUT ROWID;\n" +
-         series;
-}
-
-// The sample in the kMetricColumns columns of `row` that start at column `first`.
 SecondSample read_sample(const Statement& row, int first) {
   SecondSample sample;
   int index = first;
@@ -165,150 +254,24 @@ SecondSample read_sample(const Statement& row, int first) {
   return sample;
 }
 
-std::int64_t to_sql_integer(std::uint64_t value, std::string_view what) {
-  if (value > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    fail("{} {} does not fit SQLite's signed 64-bit INTEGER", what, value);
-  return static_cast<std::int64_t>(value);
+bool same_series(const std::vector<SecondSample>& a, const std::vector<SecondSample>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (const MetricColumn& column : kMetricColumns) {
+      const bool equal = std::visit(
+          [&](auto member) {
+            if constexpr (std::is_same_v<decltype(member), double SecondSample::*>)
+              return std::bit_cast<std::uint64_t>(a[i].*member) == std::bit_cast<std::uint64_t>(b[i].*member);
+            else
+              return a[i].*member == b[i].*member;
+          },
+          column.member);
+      if (!equal) return false;
+    }
+  return true;
 }
 
-void configure(const Database& db) {
-  sqlite3_busy_timeout(db.get(), kBusyTimeoutMs);
-  // synchronous = NORMAL: see "Durability" in the header.
-  db.exec("PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL;", "setting pragmas");
-}
-
-std::optional<std::string> read_meta(const Database& db, std::string_view key) {
-  Statement select(db, "SELECT value FROM meta WHERE key = ?", "reading the meta table");
-  select.bind(1, key);
-  if (!select.step()) return std::nullopt;
-  return select.column_text(0);
-}
-
-std::size_t table_count(const Database& db) {
-  Statement count(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'table'", "reading the schema");
-  count.step();
-  return static_cast<std::size_t>(count.column_int64(0));
-}
-
-// Fails unless `db` has this program's schema.
-void check_schema(const Database& db) {
-  Statement has_meta(db, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = 'meta'", "reading the schema");
-  if (!has_meta.step()) fail("{} is not an mcswarm result database (it has no meta table)", db.path().string());
-  const auto version = read_meta(db, "schema_version");
-  if (!version) fail("{} is not an mcswarm result database (its meta table has no schema_version)", db.path().string());
-  if (*version != kSchemaVersion)
-    fail(
-        "{} has result schema version {}, this program reads version {}; use another --db or an mcswarm of that "
-        "schema",
-        db.path().string(), *version, kSchemaVersion);
-}
-
-std::string hash_text(std::uint64_t hash) { return fmt::format("{:016x}", hash); }
-
-// "line 12: database has 'k = 0.5', this config has 'k = 0.25'" for the first differing line.
-std::string first_difference(const std::string& stored, const std::string& current) {
-  std::istringstream a(stored);
-  std::istringstream b(current);
-  std::string line_a;
-  std::string line_b;
-  for (int line = 1;; ++line) {
-    const bool more_a = static_cast<bool>(std::getline(a, line_a));
-    const bool more_b = static_cast<bool>(std::getline(b, line_b));
-    if (!more_a && !more_b) return "no line differs";
-    if (!more_a) line_a = "(end)";
-    if (!more_b) line_b = "(end)";
-    if (!more_a || !more_b || line_a != line_b)
-      return fmt::format("line {} of the canonical config: database has '{}', this config has '{}'", line, line_a,
-                         line_b);
-  }
-}
-
-void check_identity(const Database& db, const ExperimentIdentity& identity, std::uint64_t hash) {
-  const std::string name = db.path().string();
-  const std::string stored_hash = read_meta(db, "config_hash").value_or("(none)");
-  if (stored_hash != hash_text(hash)) {
-    std::string detail;
-    if (const auto stored_text = read_meta(db, "config_text"))
-      detail = "\n  first difference: " +
-               first_difference(canonical_config_text(*stored_text), canonical_config_text(identity.config_text));
-    fail("{} was made by a different configuration (hash {}, this one {}); use another --db or delete it{}", name,
-         stored_hash, hash_text(hash), detail);
-  }
-  const std::string stored_version = read_meta(db, "program_version").value_or("(none)");
-  if (stored_version != identity.program_version)
-    fail(
-        "{} was made by mcswarm {}, this is mcswarm {}; results of two program versions must not be mixed: use "
-        "another --db or delete it",
-        name, stored_version, identity.program_version);
-  const std::string stored_sweep = read_meta(db, "sweep_description").value_or("(none)");
-  if (stored_sweep != identity.sweep_description)
-    fail("{} was made by a different sweep:\n{}this one is:\n{}use another --db or delete it", name, stored_sweep,
-         identity.sweep_description);
-}
-
-void create_schema(const Database& db, const ExperimentIdentity& identity, std::uint64_t hash) {
-  db.exec(schema_sql(), "creating the schema");
-  Statement insert(db, "INSERT INTO meta (key, value) VALUES (?, ?)", "writing the meta table");
-  const std::array<std::pair<std::string_view, std::string>, 5> entries{{
-      {"schema_version", std::string(kSchemaVersion)},
-      {"config_text", identity.config_text},
-      {"config_hash", hash_text(hash)},
-      {"program_version", identity.program_version},
-      {"sweep_description", identity.sweep_description},
-  }};
-  for (const auto& [key, value] : entries) {
-    insert.bind(1, key);
-    insert.bind(2, value);
-    insert.run();
-  }
-}
-
-// RFC 4180: quote a field that contains a comma, a quote or a line break.
-std::string csv_field(std::string_view text) {
-  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
-}
-
-// Writes `content` to `path` through a temporary file, so a reader never sees half a file.
-class CsvFile {
- public:
-  explicit CsvFile(std::filesystem::path path) : path_(std::move(path)), temporary_(path_.string() + ".tmp") {
-    out_.open(temporary_, std::ios::binary | std::ios::trunc);
-    if (!out_) fail("{}: cannot open for writing", temporary_.string());
-  }
-  void write(const fmt::memory_buffer& buffer) {
-    out_.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  }
-  void commit() {
-    out_.close();
-    if (!out_) fail("{}: write failed", temporary_.string());
-    std::filesystem::rename(temporary_, path_);
-  }
-
- private:
-  std::filesystem::path path_;
-  std::filesystem::path temporary_;
-  std::ofstream out_;
-};
-
-}  // namespace
-
-std::string canonical_config_text(std::string_view toml_text) {
-  toml::table table;
-  try {
-    table = toml::parse(toml_text);
-  } catch (const toml::parse_error& error) {
-    fail("config text is not valid TOML (line {}): {}", error.source().begin.line, error.description());
-  }
-  std::ostringstream out;
-  out << table;
-  return out.str();
-}
+}  // namespace store_detail
 
 std::uint64_t fnv1a64(std::string_view text) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -319,35 +282,36 @@ std::uint64_t fnv1a64(std::string_view text) {
   return hash;
 }
 
-std::uint64_t config_hash(std::string_view toml_text) { return fnv1a64(canonical_config_text(toml_text)); }
+std::string run_id_for(std::string_view effective_config_text, int behaviour_version) {
+  return hash_text(fnv1a64(fmt::format("behaviour_version = {}\n{}", behaviour_version, effective_config_text)));
+}
 
 struct ResultStore::Impl {
-  explicit Impl(const std::filesystem::path& path, int flags) : db(path, flags) {}
+  Impl(const std::filesystem::path& path, OpenMode mode, const StoreOptions& options)
+      : db(path, mode, options.busy_timeout) {}
 
-  // Prepared once per connection: write_run is called 1600 times per study.
+  // Prepared once per connection: write_run is called for every run of a study.
   void prepare_writes() {
-    begin.emplace(db, "BEGIN IMMEDIATE", "starting a transaction");
-    commit.emplace(db, "COMMIT", "committing a run");
-    rollback.emplace(db, "ROLLBACK", "rolling back a run");
+    find_run.emplace(db, "SELECT behaviour_version, config, policy, k, seed FROM runs WHERE run_id = ?",
+                     "looking up a run");
     insert_run.emplace(db,
-                       "INSERT INTO runs (run_id, run_key, policy, k, seed, wall_seconds) VALUES (?, ?, ?, ?, ?, ?)",
+                       "INSERT INTO runs (run_id, policy, k, seed, behaviour_version, program_version, config, "
+                       "wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
                        "writing a run");
-    insert_assignment.emplace(db, "INSERT INTO assignments (run_id, position, key, type, value) VALUES (?, ?, ?, ?, ?)",
-                              "writing a run's parameters");
     std::string placeholders = "?";
     for (std::size_t i = 0; i < kMetricColumns.size(); ++i) placeholders += ", ?";
-    insert_sample.emplace(
-        db, fmt::format("INSERT INTO series (run_id, {}) VALUES ({})", series_column_list(), placeholders),
-        "writing a run's series");
+    insert_sample.emplace(db,
+                          fmt::format("INSERT INTO series (run_id, {}) VALUES ({})", store_detail::series_column_list(),
+                                      placeholders),
+                          "writing a run's series");
+    delete_claim.emplace(db, "DELETE FROM claims WHERE run_id = ?", "removing a run's claim");
   }
 
   Database db;  // declared first: destroyed after the statements
-  std::optional<Statement> begin;
-  std::optional<Statement> commit;
-  std::optional<Statement> rollback;
+  std::optional<Statement> find_run;
   std::optional<Statement> insert_run;
-  std::optional<Statement> insert_assignment;
   std::optional<Statement> insert_sample;
+  std::optional<Statement> delete_claim;
 };
 
 ResultStore::ResultStore(std::filesystem::path path, std::unique_ptr<Impl> impl)
@@ -356,251 +320,275 @@ ResultStore::ResultStore(ResultStore&&) noexcept = default;
 ResultStore& ResultStore::operator=(ResultStore&&) noexcept = default;
 ResultStore::~ResultStore() = default;
 
-ResultStore ResultStore::open(const std::filesystem::path& path, const ExperimentIdentity& identity) {
-  const std::uint64_t hash = config_hash(identity.config_text);  // before touching the file: bad TOML fails early
-  auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+ResultStore ResultStore::open_study(const std::filesystem::path& path, const StudyIdentity& identity,
+                                    const StoreOptions& options) {
+  std::error_code error;
+  const bool exists = std::filesystem::exists(path, error);
+  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  if (exists ? !writable(path) : !writable(folder))
+    fail_runtime(
+        "{}: the store is read-only ({} is not writable): a sweep must write to it; `mcswarm export` and `mcswarm "
+        "plot` can read it where it is, or copy it to writable storage",
+        path.string(), exists ? path.string() : folder.string());
+  const bool had_log = std::filesystem::exists(wal_path(path), error);
+
+  auto impl = std::make_unique<Impl>(path, OpenMode::kReadWriteCreate, options);
   const Database& db = impl->db;
-  configure(db);
-  // WAL: readers (export, plots, the kill test's poller) never block the writer. If the file system
-  // cannot do WAL, SQLite keeps a rollback journal, which is just as atomic; so the answer is not checked.
+  if (sqlite3_db_readonly(db.get(), "main") == 1)
+    fail_runtime("{}: the store is read-only (SQLite opened it read-only): a sweep must write to it", path.string());
+  // synchronous = NORMAL: see "Durability" in the header.
+  db.exec("PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL", "setting pragmas");
+  const bool empty = table_count(db) == 0;
+  if (!empty && options.check_integrity) check_integrity(db);
+  // WAL: readers (export, plots, other sweeps) never block the writer. If the file system cannot do
+  // WAL, SQLite keeps a rollback journal, which is just as atomic; so the answer is not checked.
   db.exec("PRAGMA journal_mode = WAL", "enabling the write-ahead log");
+
+  ResultStore store(path, std::move(impl));
+  store.identity_ = identity;
   // IMMEDIATE takes the write lock first, so two processes creating the same file cannot both
   // create the schema; the schema and the identity appear together or not at all.
-  db.exec("BEGIN IMMEDIATE", "starting a transaction");
-  try {
+  write_transaction(db, "opening the store", [&] {
     if (table_count(db) == 0) {
-      create_schema(db, identity, hash);
-    } else {
-      check_schema(db);
-      check_identity(db, identity, hash);
+      create_schema(db, identity);
+      return;
     }
-    db.exec("COMMIT", "creating the schema");
-  } catch (...) {
-    sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
+    check_schema(db);
+    check_study(db, identity);
+    if (!options.allow_mixed_versions) check_versions(db, identity.behaviour_version);
+    // A live writer always has the -wal file open beside the store, so owners listed without one
+    // are the writers of the original this file was copied from: none of them writes this copy.
+    if (!had_log && is_wal_mode(db) && owner_count(db) > 0) {
+      store.warnings_.push_back(copied_without_log_warning(path));
+      db.exec("DELETE FROM claims; DELETE FROM owners", "removing the copied store's stale claims");
+    }
+  });
+  store.impl_->prepare_writes();
+  return store;
+}
+
+ResultStore ResultStore::open_existing(const std::filesystem::path& path, const StoreOptions& options) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) fail("{}: no such result store", path.string());
+  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  const bool had_log = std::filesystem::exists(wal_path(path), error);
+  // A reader of a WAL store needs to write its -shm file; on read-only media it cannot, and reads
+  // the file as it is (immutable), which is complete when no -wal file with content is beside it.
+  OpenMode mode = OpenMode::kReadWrite;
+  if (!writable(path) || !writable(folder)) {
+    if (file_with_content(wal_path(path)))
+      fail_runtime(
+          "{} is on read-only storage with a write-ahead log ({}) that was never checkpointed: copy both files to "
+          "writable storage and read them there",
+          path.string(), wal_path(path).string());
+    mode = OpenMode::kImmutable;
   }
-  impl->prepare_writes();
-  return ResultStore(path, std::move(impl));
+  auto impl = std::make_unique<Impl>(path, mode, options);
+  const Database& db = impl->db;
+  if (options.check_integrity) check_integrity(db);
+  check_schema(db);
+  ResultStore store(path, std::move(impl));
+  if (!had_log && is_wal_mode(db) && owner_count(db) > 0) store.warnings_.push_back(copied_without_log_warning(path));
+  return store;
 }
 
-ResultStore ResultStore::open_existing(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) fail("{}: no such result database", path.string());
-  auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READWRITE);
-  configure(impl->db);
-  if (table_count(impl->db) == 0) fail("{} is not an mcswarm result database (it is empty)", path.string());
-  check_schema(impl->db);
-  impl->prepare_writes();
-  return ResultStore(path, std::move(impl));
-}
+const store_detail::Database& ResultStore::database() const { return impl_->db; }
 
-std::vector<std::size_t> ResultStore::finished_run_ids() const {
-  Statement select(impl_->db, "SELECT run_id FROM runs ORDER BY run_id", "reading the finished runs");
-  std::vector<std::size_t> ids;
-  while (select.step()) ids.push_back(static_cast<std::size_t>(select.column_int64(0)));
+std::string ResultStore::study_config_text() const { return read_meta(impl_->db, "config_text").value_or(""); }
+
+std::vector<std::string> ResultStore::run_ids() const {
+  Statement select(impl_->db, "SELECT run_id FROM runs ORDER BY run_id", "reading the stored runs");
+  std::vector<std::string> ids;
+  while (select.step()) ids.push_back(select.column_text(0));
   return ids;
 }
 
-std::vector<RunSpec> ResultStore::unfinished(const std::vector<RunSpec>& all) const {
-  std::unordered_map<std::size_t, const RunSpec*> by_id;
-  for (const RunSpec& spec : all) by_id.emplace(spec.run_id, &spec);
-  std::unordered_set<std::size_t> stored;
-  Statement select(impl_->db, "SELECT run_id, run_key FROM runs", "reading the finished runs");
-  while (select.step()) {
-    const auto id = static_cast<std::size_t>(select.column_int64(0));
-    const std::string key = select.column_text(1);
-    const auto spec = by_id.find(id);
-    if (spec == by_id.end())
-      fail("{} holds run {} ({}), which this sweep does not have; the sweep changed: use another --db", path_.string(),
-           id, key);
-    if (spec->second->key() != key)
-      fail("{} holds run {} as '{}', but this sweep's run {} is '{}'; the sweep changed: use another --db",
-           path_.string(), id, key, id, spec->second->key());
-    stored.insert(id);
+std::map<int, std::size_t> ResultStore::behaviour_versions() const { return read_behaviour_versions(impl_->db); }
+
+bool ResultStore::insert_run(const StoredRun& run, const std::vector<SecondSample>& series) {
+  MCSWARM_ASSERT(impl_->insert_run.has_value(), "the store was opened for reading only");
+  Impl& impl = *impl_;
+  const std::string expected_id = run_id_for(run.config_text, run.behaviour_version);
+  if (run.run_id != expected_id)
+    fail("{}: run {} does not have the id of its identity ({})", path_.string(), run.run_id, expected_id);
+
+  Statement& find = *impl.find_run;
+  find.bind(1, run.run_id);
+  if (find.step()) {
+    const auto version = static_cast<int>(find.column_int64(0));
+    const std::string config = find.column_text(1);
+    find.reset();
+    if (version != run.behaviour_version || config != run.config_text)
+      fail(
+          "{}: run id {} is taken by another run (a 64-bit hash collision: behaviour version {} against {}, {}); "
+          "this run cannot be stored in this store",
+          path_.string(), run.run_id, version, run.behaviour_version, first_difference(config, run.config_text));
+    impl.delete_claim->bind(1, run.run_id);
+    impl.delete_claim->run();
+    return false;
   }
-  std::vector<RunSpec> todo;
-  for (const RunSpec& spec : all)
-    if (!stored.contains(spec.run_id)) todo.push_back(spec);
-  return todo;
+  find.reset();
+
+  Statement& insert = *impl.insert_run;
+  insert.bind(1, run.run_id);
+  insert.bind(2, run.policy);
+  insert.bind(3, run.k);
+  insert.bind(4, to_sql_integer(run.seed, "seed"));
+  insert.bind(5, std::int64_t{run.behaviour_version});
+  insert.bind(6, run.program_version);
+  insert.bind(7, run.config_text);
+  insert.bind(8, run.wall_seconds);
+  insert.run();
+  Statement& sample = *impl.insert_sample;
+  sample.bind(1, run.run_id);
+  for (const SecondSample& row : series) {
+    bind_sample(sample, 2, row);
+    sample.run();
+  }
+  impl.delete_claim->bind(1, run.run_id);
+  impl.delete_claim->run();
+  return true;
 }
 
-void ResultStore::write_run(const RunRecord& record) {
-  Impl& impl = *impl_;
-  const std::string key = record.spec.key();
-  const auto run_id = to_sql_integer(record.spec.run_id, "run id");
-  impl.begin->run();
-  try {
-    Statement& run = *impl.insert_run;
-    run.bind(1, run_id);
-    run.bind(2, key);
-    run.bind(3, record.policy);
-    run.bind(4, record.k);
-    run.bind(5, to_sql_integer(record.seed, "seed"));
-    run.bind(6, record.wall_seconds);
-    try {
-      run.run();
-    } catch (const Error&) {
-      const int code = run.last_error();
-      run.reset();
-      if (code == SQLITE_CONSTRAINT_PRIMARYKEY || code == SQLITE_CONSTRAINT_UNIQUE)
-        fail("{}: run {} ({}) is already stored; a run is never written twice", path_.string(), record.spec.run_id,
-             key);
-      throw;
-    }
+bool ResultStore::write_run(const RunRecord& record, std::string_view config_text) {
+  StoredRun run;
+  run.run_id = record.spec.run_id;
+  run.policy = record.policy;
+  run.k = record.k;
+  run.seed = record.seed;
+  run.behaviour_version = identity_.behaviour_version;
+  run.program_version = identity_.program_version;
+  run.config_text = std::string(config_text);
+  run.wall_seconds = record.wall_seconds;
+  bool stored = false;
+  write_transaction(impl_->db, fmt::format("storing run {}", run.run_id),
+                    [&] { stored = insert_run(run, record.series); });
+  return stored;
+}
 
-    Statement& assignment = *impl.insert_assignment;
-    for (std::size_t position = 0; position < record.spec.assignments.size(); ++position) {
-      const Assignment& entry = record.spec.assignments[position];
-      assignment.bind(1, run_id);
-      assignment.bind(2, static_cast<std::int64_t>(position));
-      assignment.bind(3, entry.key);
-      assignment.bind(4, type_name(entry.value));
-      std::visit(
-          [&](const auto& value) {
-            using T = std::decay_t<decltype(value)>;
-            if constexpr (std::is_same_v<T, bool>)
-              assignment.bind(5, std::int64_t{value ? 1 : 0});
-            else if constexpr (std::is_same_v<T, std::string>)
-              assignment.bind(5, std::string_view(value));
-            else
-              assignment.bind(5, value);
-          },
-          entry.value);
-      assignment.run();
-    }
-
-    Statement& sample = *impl.insert_sample;
-    for (const SecondSample& row : record.series) {
-      sample.bind(1, run_id);
-      int index = 2;
-      for (const MetricColumn& column : kMetricColumns) {
-        std::visit(
-            [&](auto member) {
-              if constexpr (std::is_same_v<decltype(member), double SecondSample::*>)
-                sample.bind(index, row.*member);
-              else
-                sample.bind(index, to_sql_integer(row.*member, column.name));
-            },
-            column.member);
-        ++index;
-      }
-      sample.run();
-    }
-    impl.commit->run();
-  } catch (...) {
-    impl.insert_run->reset();
-    impl.insert_assignment->reset();
-    impl.insert_sample->reset();
-    sqlite3_exec(impl.db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+bool ResultStore::copy_run(const StoredRun& run, const std::vector<SecondSample>& series) {
+  bool stored = false;
+  write_transaction(impl_->db, fmt::format("storing run {}", run.run_id), [&] { stored = insert_run(run, series); });
+  return stored;
 }
 
 void ResultStore::set_meta(std::string_view key, std::string_view value) {
   if (std::find(kIdentityKeys.begin(), kIdentityKeys.end(), key) != kIdentityKeys.end())
-    fail("{}: meta key '{}' is part of the experiment's identity and cannot be set", path_.string(), key);
-  Statement upsert(impl_->db,
-                   "INSERT INTO meta (key, value) VALUES (?, ?) ON CONFLICT (key) DO UPDATE SET value = excluded.value",
-                   "writing the meta table");
-  upsert.bind(1, key);
-  upsert.bind(2, value);
-  upsert.run();
+    fail("{}: meta key '{}' is part of the study's identity and cannot be set", path_.string(), key);
+  write_transaction(impl_->db, "writing the meta table", [&] {
+    Statement upsert(impl_->db,
+                     "INSERT INTO meta (key, value) VALUES (?, ?) ON CONFLICT (key) DO UPDATE SET value = excluded.value",
+                     "writing the meta table");
+    upsert.bind(1, key);
+    upsert.bind(2, value);
+    upsert.run();
+  });
 }
 
 std::optional<std::string> ResultStore::meta(std::string_view key) const { return read_meta(impl_->db, key); }
 
 std::vector<StoredRun> ResultStore::load_runs() const {
   std::vector<StoredRun> runs;
-  Statement select(impl_->db, "SELECT run_id, policy, k, seed, wall_seconds, finished_at FROM runs ORDER BY run_id",
+  Statement select(impl_->db,
+                   "SELECT run_id, policy, k, seed, behaviour_version, program_version, config, wall_seconds, "
+                   "finished_at FROM runs ORDER BY run_id",
                    "reading the runs");
   while (select.step()) {
     StoredRun& run = runs.emplace_back();
-    run.spec.run_id = static_cast<std::size_t>(select.column_int64(0));
+    run.run_id = select.column_text(0);
     run.policy = select.column_text(1);
     run.k = select.column_double(2);
     run.seed = static_cast<std::uint64_t>(select.column_int64(3));
-    run.wall_seconds = select.column_double(4);
-    run.finished_at = select.column_text(5);
-  }
-  // Both queries are in run_id order, so the assignments are merged in one pass.
-  Statement assignments(impl_->db, "SELECT run_id, key, type, value FROM assignments ORDER BY run_id, position",
-                        "reading the runs' parameters");
-  auto run = runs.begin();
-  while (assignments.step()) {
-    const auto id = static_cast<std::size_t>(assignments.column_int64(0));
-    while (run != runs.end() && run->spec.run_id < id) ++run;
-    if (run == runs.end() || run->spec.run_id != id) fail("{}: parameters of a missing run {}", path_.string(), id);
-    const std::string type = assignments.column_text(2);
-    SweepValue value;
-    if (type == "bool")
-      value = assignments.column_int64(3) != 0;
-    else if (type == "integer")
-      value = assignments.column_int64(3);
-    else if (type == "float")
-      value = assignments.column_double(3);
-    else if (type == "string")
-      value = assignments.column_text(3);
-    else
-      fail("{}: run {} has a parameter of unknown type '{}'", path_.string(), id, type);
-    run->spec.assignments.push_back({assignments.column_text(1), std::move(value)});
+    run.behaviour_version = static_cast<int>(select.column_int64(4));
+    run.program_version = select.column_text(5);
+    run.config_text = select.column_text(6);
+    run.wall_seconds = select.column_double(7);
+    run.finished_at = select.column_text(8);
   }
   return runs;
 }
 
-std::vector<SecondSample> ResultStore::load_series(std::size_t run_id) const {
-  Statement select(impl_->db,
-                   fmt::format("SELECT {} FROM series WHERE run_id = ? ORDER BY time_s", series_column_list()),
-                   "reading a run's series");
-  select.bind(1, to_sql_integer(run_id, "run id"));
+std::vector<SecondSample> ResultStore::load_series(std::string_view run_id) const {
+  Statement select(
+      impl_->db,
+      fmt::format("SELECT {} FROM series WHERE run_id = ? ORDER BY time_s", store_detail::series_column_list()),
+      "reading a run's series");
+  select.bind(1, run_id);
   std::vector<SecondSample> series;
-  while (select.step()) series.push_back(read_sample(select, 0));
+  while (select.step()) series.push_back(store_detail::read_sample(select, 0));
   return series;
 }
 
-void ResultStore::export_csv(const std::filesystem::path& dir) const {
-  std::filesystem::create_directories(dir);
+void ResultStore::checkpoint() {
+  // TRUNCATE: copy every frame back and cut the log to zero bytes. SQLITE_BUSY only means another
+  // connection still reads or writes; its own close or the next checkpoint finishes the job.
+  const int rc = sqlite3_wal_checkpoint_v2(impl_->db.get(), nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+  if (rc != SQLITE_OK && rc != SQLITE_BUSY && rc != SQLITE_LOCKED) impl_->db.fail_sqlite("checkpointing the store");
+}
 
-  // runs.csv: the swept key paths in the order they first appear (the axis order of the sweep).
-  const std::vector<StoredRun> runs = load_runs();
-  std::vector<std::string> keys;
-  for (const StoredRun& run : runs)
-    for (const Assignment& assignment : run.spec.assignments)
-      if (std::find(keys.begin(), keys.end(), assignment.key) == keys.end()) keys.push_back(assignment.key);
-  {
-    CsvFile file(dir / "runs.csv");
-    fmt::memory_buffer out;
-    fmt::format_to(std::back_inserter(out), "run_id,policy,k,seed");
-    for (const std::string& key : keys) fmt::format_to(std::back_inserter(out), ",{}", csv_field(key));
-    out.push_back('\n');
-    for (const StoredRun& run : runs) {
-      fmt::format_to(std::back_inserter(out), "{},{},{},{}", run.spec.run_id, csv_field(run.policy), run.k, run.seed);
-      for (const std::string& key : keys) {
-        const SweepValue* value = run.spec.find(key);
-        fmt::format_to(std::back_inserter(out), ",{}", value != nullptr ? csv_field(display_text(*value)) : "");
+MergeOutcome merge_stores(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs,
+                          const StoreOptions& options) {
+  if (inputs.empty()) fail("merge: give at least one input store");
+  std::vector<ResultStore> sources;
+  for (const auto& input : inputs) {
+    std::error_code error;
+    if (std::filesystem::exists(output, error) && std::filesystem::equivalent(input, output, error))
+      fail("merge: {} is both the output and an input", input.string());
+    sources.push_back(ResultStore::open_existing(input, options));
+  }
+  // One study: the same base config everywhere.
+  const std::string config = sources.front().study_config_text();
+  for (const ResultStore& source : sources)
+    if (source.study_config_text() != config)
+      fail("merge: {} and {} belong to different studies (base configs differ: {}); only stores of one study merge",
+           sources.front().path().string(), source.path().string(),
+           first_difference(config, source.study_config_text()));
+  // One behaviour version (unless mixing is allowed), which the output must share too.
+  std::map<int, std::size_t> versions;
+  for (const ResultStore& source : sources)
+    for (const auto& [version, count] : source.behaviour_versions()) versions[version] += count;
+  if (versions.size() > 1 && !options.allow_mixed_versions) {
+    std::string detail;
+    for (const ResultStore& source : sources)
+      detail += fmt::format("\n  {}: {}", source.path().string(), describe_versions(source.behaviour_versions()));
+    fail("merge: the inputs hold runs of different behaviour versions:{}\nmerge stores of one behaviour version, or "
+         "pass --allow-mixed-versions",
+         detail);
+  }
+  StudyIdentity identity;
+  identity.config_text = config;
+  identity.behaviour_version = versions.empty() ? kBehaviourVersion : versions.begin()->first;
+  identity.program_version = std::string(program_version());
+  ResultStore out = ResultStore::open_study(output, identity, options);
+
+  MergeOutcome outcome;
+  write_transaction(out.database(), "merging", [&] {
+    outcome = {};
+    for (const ResultStore& source : sources) {
+      for (const StoredRun& run : source.load_runs()) {
+        const std::vector<SecondSample> series = source.load_series(run.run_id);
+        if (out.insert_run(run, series)) {
+          ++outcome.copied;
+          continue;
+        }
+        if (!store_detail::same_series(out.load_series(run.run_id), series))
+          fail(
+              "merge: run {} ({} k={} seed={}) is in {} and in another input or the output with different results; "
+              "a run is deterministic, so one of the stores is wrong: nothing was merged",
+              run.run_id, run.policy, run.k, run.seed, source.path().string());
+        ++outcome.duplicates;
       }
-      out.push_back('\n');
+      for (const std::string key : {"link.pdr_max", "link.d0"})
+        if (const auto value = source.meta(key); value && !out.meta(key)) {
+          Statement upsert(out.database(), "INSERT INTO meta (key, value) VALUES (?, ?)", "writing the meta table");
+          upsert.bind(1, key);
+          upsert.bind(2, *value);
+          upsert.run();
+        }
     }
-    file.write(out);
-    file.commit();
-  }
-
-  // series.csv: streamed in primary-key order, which is (run_id, time_s).
-  CsvFile file(dir / "series.csv");
-  fmt::memory_buffer out;
-  // The metric columns are written as `mcswarm run` writes them (sim/metrics.hpp).
-  fmt::format_to(std::back_inserter(out), "run_id,{}\n", metric_csv_header());
-  Statement select(impl_->db,
-                   fmt::format("SELECT run_id, {} FROM series ORDER BY run_id, time_s", series_column_list()),
-                   "reading the series");
-  while (select.step()) {
-    fmt::format_to(std::back_inserter(out), "{},{}\n", select.column_int64(0),
-                   metric_csv_fields(read_sample(select, 1)));
-    if (out.size() > (1U << 20)) {
-      file.write(out);
-      out.clear();
-    }
-  }
-  file.write(out);
-  file.commit();
+  });
+  out.checkpoint();
+  return outcome;
 }
 
 }  // namespace mcswarm

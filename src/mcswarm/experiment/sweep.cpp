@@ -157,7 +157,7 @@ std::vector<RunSpec> expand_sweep(const std::vector<SweepAxis>& axes) {
   std::vector<RunSpec> runs(total);
   for (std::size_t id = 0; id < total; ++id) {
     RunSpec& run = runs[id];
-    run.run_id = id;
+    run.position = id;
     run.assignments.resize(axes.size());
     // Decode id as a mixed-radix number whose last digit is the last axis.
     std::size_t rest = id;

@@ -3,10 +3,10 @@
 // A sweep is a list of axes; each axis names one config parameter by its TOML dotted key path
 // ("explorer.cohesion", "radio.link.k", "arena.seed") and lists the values it takes. The runs of
 // the sweep are the cartesian product of the axes, in a fixed order: the first axis varies slowest
-// and the last fastest, like the digits of a number. A run's id is its position in that order, so
-// ids depend only on the axes, never on which worker finished first; that is what lets an
-// interrupted sweep resume (the result store remembers finished ids) and lets results be identical
-// for any number of worker threads.
+// and the last fastest, like the digits of a number. A run's position in that order is only for
+// handing runs out (shards, MPI messages) and for messages: what a run IS, and its id in a result
+// store, is its effective config plus the behaviour version (experiment/result_store.hpp), so the
+// same run has the same id in any sweep that contains it, however the sweep grew.
 //
 // This file knows nothing about the simulation: a RunSpec is only a list of (key path, value)
 // assignments. The config module applies them to an ExperimentConfig, and the simulation turns the
@@ -55,9 +55,10 @@ struct Assignment {
   friend bool operator==(const Assignment&, const Assignment&) = default;
 };
 
-/// One run of a sweep: its id and the value of every axis, in axis order.
+/// One run of a sweep: where it is in the expansion, its id, and the value of every axis.
 struct RunSpec {
-  std::size_t run_id = 0;               ///< 0-based position in the expansion
+  std::size_t position = 0;             ///< 0-based position in the sweep's expansion
+  std::string run_id;                   ///< the run's identity hash (run_id_for); empty until a study identifies it
   std::vector<Assignment> assignments;  ///< one per axis, in axis order
 
   /// Canonical text naming the run, e.g. `explorer.cohesion=mixed;radio.link.k=0.25;arena.seed=1`
@@ -70,7 +71,7 @@ struct RunSpec {
   friend bool operator==(const RunSpec&, const RunSpec&) = default;
 };
 
-/// The cartesian product of `axes`, first axis slowest; run_id = position. No axes give one run
+/// The cartesian product of `axes`, first axis slowest, positions 0, 1, ... (run ids empty). No axes give one run
 /// with no assignments (the config as written). Fails (mcswarm::Error naming the axis) on an axis
 /// with no values, a key path that is not dotted bare keys, a key path used twice, values of
 /// different types in one axis, or a value listed twice in one axis.
@@ -80,8 +81,8 @@ struct RunSpec {
 /// (values as TOML literals), for the result store's metadata and `mcswarm sweep --dry-run`.
 [[nodiscard]] std::string describe_sweep(const std::vector<SweepAxis>& axes);
 
-/// What a finished run produced: its spec, the resolved values the export and the figures group
-/// by, and the per-second series. The run function fills policy, k, seed and series; the batch
+/// What a finished run produced: its spec (with its run id), the resolved values the export and the
+/// figures group by, and the per-second series. The run function fills policy, k, seed and series; the batch
 /// runner sets spec (to the spec it handed out) and wall_seconds (measured around the call).
 struct RunRecord {
   RunSpec spec;
