@@ -42,15 +42,15 @@ struct Shard {
 };
 
 struct StudyOptions {
-  std::filesystem::path database;             ///< the SQLite result store
+  std::filesystem::path database{};           ///< the SQLite result store
   unsigned jobs = 0;                          ///< worker threads; 0: one per core
-  std::optional<std::int64_t> arenas;         ///< replaces the experiment.seed axis by seeds 1..arenas
-  std::optional<Shard> shard;                 ///< only this part of the runs
+  std::optional<std::int64_t> arenas{};       ///< replaces the experiment.seed axis by seeds 1..arenas
+  std::optional<Shard> shard{};               ///< only this part of the runs
   bool allow_mixed_versions = false;          ///< add runs to a store holding other behaviour versions
   const std::atomic<bool>* cancel = nullptr;  ///< when it becomes true, no further run starts
   std::ostream* progress = nullptr;           ///< where progress goes (nothing if null)
   bool terminal = false;                      ///< progress as a bar redrawn in place
-  ClaimOptions claims;                        ///< heartbeats (tests shorten them)
+  ClaimOptions claims{};                      ///< heartbeats (tests shorten them)
 };
 
 struct StudyOutcome {
