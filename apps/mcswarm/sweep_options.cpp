@@ -64,6 +64,7 @@ void report_study(const StudyOutcome& outcome, const std::string& database) {
   fmt::print("{} runs in {}: {} were already there, {} run now", outcome.total, database, outcome.already_done,
              outcome.finished);
   if (outcome.by_others > 0) fmt::print(", {} by other sweeps", outcome.by_others);
+  if (outcome.computed_twice > 0) fmt::print(" ({} of them computed here too)", outcome.computed_twice);
   fmt::print(" in {:.1f} s", outcome.wall_seconds);
   if (outcome.finished > 0 && outcome.wall_seconds > 0) {
     fmt::print(" ({:.2f} runs/s)", static_cast<double>(outcome.finished) / outcome.wall_seconds);

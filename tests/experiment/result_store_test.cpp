@@ -19,6 +19,7 @@
 
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/experiment/batch_runner.hpp"
+#include "mcswarm/experiment/result_store_claims.hpp"
 #include "store_test_support.hpp"
 #include "../test_support.hpp"
 
@@ -318,6 +319,7 @@ TEST(ResultStore, AStoreCopiedWithoutItsLogWhileASweepWroteItIsSaidToBeIncomplet
   const TempDir dir;
   const auto specs = identified_sweep(testing::paper_axes({0.5}, 3));
   ResultStore store = ResultStore::open_study(dir / "r.sqlite", synthetic_study());
+  // A writer on another machine, last heard of long ago.
   execute(dir / "r.sqlite",
           "INSERT INTO owners (owner, host, machine, pid, process_start, heartbeat) VALUES ('x', 'h', 'm', 1, '1', 0)");
   store.checkpoint();  // the owner row reaches the .sqlite file; the runs below stay in the log
@@ -330,11 +332,18 @@ TEST(ResultStore, AStoreCopiedWithoutItsLogWhileASweepWroteItIsSaidToBeIncomplet
   EXPECT_THAT(read.warnings()[0], HasSubstr("copy.sqlite lists sweeps that were writing it but has no -wal file"));
   EXPECT_LT(read.run_ids().size(), specs.size());
 
-  // A sweep on the copy says the same and clears the stale writers, whose claims bind no one.
+  // A sweep on the copy says the same.
   std::filesystem::copy_file(dir / "r.sqlite", dir / "copy2.sqlite");
-  const ResultStore sweep = ResultStore::open_study(dir / "copy2.sqlite", synthetic_study());
-  EXPECT_EQ(sweep.warnings().size(), 1U);
-  EXPECT_EQ(count_rows(dir / "copy2.sqlite", "SELECT count(*) FROM owners"), 0);
+  EXPECT_EQ(ResultStore::open_study(dir / "copy2.sqlite", synthetic_study()).warnings().size(), 1U);
+
+  // A store whose listed writer is alive is in use, not a copy: no warning.
+  const auto in_use = dir / "in_use.sqlite";
+  std::filesystem::copy_file(dir / "r.sqlite", in_use);
+  const Claimant me = this_process();
+  execute(in_use, fmt::format("UPDATE owners SET machine = '{}', pid = {}, process_start = '{}'", me.machine, me.pid,
+                              me.process_start));
+  std::filesystem::remove(in_use.string() + "-wal");
+  EXPECT_TRUE(ResultStore::open_existing(in_use).warnings().empty());
 }
 
 // --- Exports. ---

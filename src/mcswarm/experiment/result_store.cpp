@@ -11,6 +11,7 @@
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/experiment/result_store_claims.hpp"
 #include "mcswarm/experiment/result_store_internal.hpp"
 #include "mcswarm/experiment/result_store_sqlite.hpp"
 
@@ -195,10 +196,18 @@ bool is_wal_mode(const Database& db) {
   return mode.step() && mode.column_text(0) == "wal";
 }
 
-std::int64_t owner_count(const Database& db) {
-  Statement count(db, "SELECT count(*) FROM owners", "reading the owners");
-  count.step();
-  return count.column_int64(0);
+// Owners are listed, but none of them is a live sweep.
+bool only_dead_owners(const Database& db) {
+  Statement owners(db, "SELECT machine, pid, process_start, heartbeat FROM owners", "reading the owners");
+  const Claimant judge = this_process();
+  const double now = unix_seconds();
+  bool any = false;
+  while (owners.step()) {
+    any = true;
+    const Claimant owner{"", owners.column_text(0), owners.column_int64(1), owners.column_text(2)};
+    if (owner_is_alive(owner, owners.column_double(3), judge, now)) return false;
+  }
+  return any;
 }
 
 std::string copied_without_log_warning(const std::filesystem::path& path) {
@@ -356,12 +365,10 @@ ResultStore ResultStore::open_study(const std::filesystem::path& path, const Stu
     check_schema(db);
     check_study(db, identity);
     if (!options.allow_mixed_versions) check_versions(db, identity.behaviour_version);
-    // A live writer always has the -wal file open beside the store, so owners listed without one
-    // are the writers of the original this file was copied from: none of them writes this copy.
-    if (!had_log && is_wal_mode(db) && owner_count(db) > 0) {
-      store.warnings_.push_back(copied_without_log_warning(path));
-      db.exec("DELETE FROM claims; DELETE FROM owners", "removing the copied store's stale claims");
-    }
+    // A writer that died leaves its -wal file beside the store, and a live one has it open: dead
+    // owners without a -wal file are those of an original this file was copied from. (Their
+    // claims are taken over like any dead owner's: experiment/result_store_claims.hpp.)
+    if (!had_log && is_wal_mode(db) && only_dead_owners(db)) store.warnings_.push_back(copied_without_log_warning(path));
   });
   store.impl_->prepare_writes();
   return store;
@@ -388,7 +395,7 @@ ResultStore ResultStore::open_existing(const std::filesystem::path& path, const 
   if (options.check_integrity) check_integrity(db);
   check_schema(db);
   ResultStore store(path, std::move(impl));
-  if (!had_log && is_wal_mode(db) && owner_count(db) > 0) store.warnings_.push_back(copied_without_log_warning(path));
+  if (!had_log && is_wal_mode(db) && only_dead_owners(db)) store.warnings_.push_back(copied_without_log_warning(path));
   return store;
 }
 

@@ -73,6 +73,17 @@ bool process_is_alive(std::int64_t pid, std::string_view process_start) {
   return stat && stat->state != 'Z' && stat->state != 'X' && stat->start == process_start;
 }
 
+bool owner_is_alive(const Claimant& owner, double heartbeat, const Claimant& judge, double now,
+                    double heartbeat_timeout_s) {
+  const bool same_machine = !owner.machine.empty() && owner.machine == judge.machine;
+  if (same_machine) return process_is_alive(owner.pid, owner.process_start);
+  return now - heartbeat <= heartbeat_timeout_s;
+}
+
+double unix_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 ClaimSession::ClaimSession(ResultStore& store, std::vector<RunSpec> runs, ClaimOptions options)
     : store_(store), runs_(std::move(runs)), options_(std::move(options)) {
   static std::atomic<int> sessions{0};
@@ -113,8 +124,7 @@ ClaimSession::~ClaimSession() {
 }
 
 double ClaimSession::now() const {
-  if (options_.clock) return options_.clock();
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return options_.clock ? options_.clock() : unix_seconds();
 }
 
 void ClaimSession::reap() const {
@@ -125,11 +135,9 @@ void ClaimSession::reap() const {
   std::vector<std::string> dead;
   const double time = now();
   while (owners.step()) {
-    const std::string machine = owners.column_text(1);
-    const bool same_machine = !machine.empty() && machine == options_.claimant.machine;
-    const bool alive = same_machine ? process_is_alive(owners.column_int64(2), owners.column_text(3))
-                                    : time - owners.column_double(4) <= options_.heartbeat_timeout_s;
-    if (!alive) dead.push_back(owners.column_text(0));
+    const Claimant owner{"", owners.column_text(1), owners.column_int64(2), owners.column_text(3)};
+    if (!owner_is_alive(owner, owners.column_double(4), options_.claimant, time, options_.heartbeat_timeout_s))
+      dead.push_back(owners.column_text(0));
   }
   for (const std::string& owner : dead) {
     Statement remove_claims(db, "DELETE FROM claims WHERE owner = ?", "taking over a dead sweep's claims");

@@ -48,9 +48,20 @@ struct Claimant {
 /// Whether process `pid` of this machine is running (not a zombie) and started at `process_start`.
 [[nodiscard]] bool process_is_alive(std::int64_t pid, std::string_view process_start);
 
+/// An owner of another machine is dead when its heartbeat is this old, s (the default).
+inline constexpr double kHeartbeatTimeoutSeconds = 120.0;
+
+/// Whether `owner` (a row of the owners table; its heartbeat in seconds since the epoch) is a live
+/// sweep, as `judge` sees it at time `now` (see the header comment).
+[[nodiscard]] bool owner_is_alive(const Claimant& owner, double heartbeat, const Claimant& judge, double now,
+                                  double heartbeat_timeout_s = kHeartbeatTimeoutSeconds);
+
+/// Seconds since the Unix epoch by the system clock.
+[[nodiscard]] double unix_seconds();
+
 struct ClaimOptions {
   double heartbeat_interval_s = 5.0;  ///< how often the owner row's heartbeat is refreshed
-  double heartbeat_timeout_s = 120.0; ///< an owner of another machine is dead when its heartbeat is this old
+  double heartbeat_timeout_s = kHeartbeatTimeoutSeconds;  ///< see owner_is_alive
   Claimant claimant = this_process();
   std::function<double()> clock;      ///< seconds since the Unix epoch; empty: the system clock
 };

@@ -119,6 +119,7 @@ StudyOutcome StudySession::finish(bool cancelled, double wall_seconds) {
   outcome.already_done = already_done_;
   outcome.finished = finished_;
   outcome.by_others = claims_->stored_by_others() + duplicates_;
+  outcome.computed_twice = duplicates_;
   // A flag raised after the last run was handed out cancelled nothing.
   outcome.cancelled = cancelled && outcome.already_done + outcome.finished + outcome.by_others < total_;
   outcome.wall_seconds = wall_seconds;

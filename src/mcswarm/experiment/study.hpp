@@ -58,6 +58,7 @@ struct StudyOutcome {
   std::size_t already_done = 0;  ///< found in the store at the start
   std::size_t finished = 0;      ///< computed and stored by this call
   std::size_t by_others = 0;     ///< stored by other sweeps on the store while this one ran
+  std::size_t computed_twice = 0;  ///< computed here too, but another sweep stored them first (a lapsed claim)
   bool cancelled = false;
   double wall_seconds = 0.0;     ///< of this call's runs
   std::vector<std::string> warnings;  ///< the store's (ResultStore::warnings)
