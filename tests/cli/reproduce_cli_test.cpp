@@ -1,5 +1,8 @@
 // Tests of `mcswarm reproduce` (apps/mcswarm/command_reproduce.cpp), the main job, on a tiny study:
-// every output it promises exists, and a second start finds the study done.
+// every output it promises exists, and a second start with more arenas (as `make reproduce
+// ARGS="--arenas 10"` then `make reproduce`) grows the study in the same folder.
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -24,9 +27,13 @@ TEST(ReproduceCli, WritesTheStoreTheCsvTheMapsAndEveryFigure) {
     const auto path = out / file;
     EXPECT_TRUE(std::filesystem::exists(path) && std::filesystem::file_size(path) > 0) << file;
   }
-  const auto second = run_mcswarm({"reproduce", "--out", out.string(), "--arenas", "1", "--duration", "3"});
-  ASSERT_EQ(second.exit_code, 0) << second.err;
-  EXPECT_THAT(second.out, HasSubstr("16 were already there, 0 run now"));
+  // A second start with more arenas, in the same folder, runs only the second arena's 16 runs
+  // (the first arena's are already there), and the CSV then holds all 32.
+  const auto grown = run_mcswarm({"reproduce", "--out", out.string(), "--arenas", "2", "--duration", "3", "--jobs", "2"});
+  ASSERT_EQ(grown.exit_code, 0) << grown.out << grown.err;
+  EXPECT_THAT(grown.out, HasSubstr("32 runs in " + (out / "results.sqlite").string() + ": 16 were already there, 16 run now"));
+  const std::string runs = read_whole_file(out / "csv" / "runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 1 + 32);
 }
 
 }  // namespace
