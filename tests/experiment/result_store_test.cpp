@@ -72,14 +72,6 @@ ErrorKind kind_of_failure(const std::function<void()>& action) {
   return ErrorKind::kRuntime;
 }
 
-TEST(Fnv1a64, TestVectors) {
-  // The FNV reference vectors: the empty string hashes to the offset basis.
-  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
-  // "a": (0xcbf29ce484222325 ^ 0x61) * 0x100000001b3 mod 2^64.
-  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
-  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ULL);
-}
-
 TEST(RunIdFor, IsTheHashOfTheBehaviourVersionAndTheConfigAsSixteenHexDigits) {
   EXPECT_EQ(run_id_for("a = 1\n", 3), fmt::format("{:016x}", fnv1a64("behaviour_version = 3\na = 1\n")));
   EXPECT_THAT(run_id_for("", 1), ::testing::MatchesRegex("[0-9a-f]{16}"));

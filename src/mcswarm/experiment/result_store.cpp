@@ -282,15 +282,6 @@ bool same_series(const std::vector<SecondSample>& a, const std::vector<SecondSam
 
 }  // namespace store_detail
 
-std::uint64_t fnv1a64(std::string_view text) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char c : text) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
 std::string run_id_for(std::string_view effective_config_text, int behaviour_version) {
   return hash_text(fnv1a64(fmt::format("behaviour_version = {}\n{}", behaviour_version, effective_config_text)));
 }

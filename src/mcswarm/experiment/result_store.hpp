@@ -62,6 +62,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mcswarm/core/hash.hpp"
 #include "mcswarm/core/version.hpp"
 #include "mcswarm/experiment/sweep.hpp"
 
@@ -77,9 +78,6 @@ struct StudyIdentity {
   int behaviour_version = kBehaviourVersion;  ///< of the runs this program computes
   std::string program_version;                ///< recorded with each run (not part of any identity)
 };
-
-/// FNV-1a 64-bit hash of `text` (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
-[[nodiscard]] std::uint64_t fnv1a64(std::string_view text);
 
 /// A run's id: fnv1a64("behaviour_version = V\n" + effective config text) as 16 lowercase hex digits.
 [[nodiscard]] std::string run_id_for(std::string_view effective_config_text, int behaviour_version);

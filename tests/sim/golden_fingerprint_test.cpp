@@ -1,0 +1,108 @@
+// Golden fingerprints: a hash of every bit of the per-second series of a few short fixed runs, one
+// for each cohesion policy at k = 1/4 and k = 1, and one with the perfect link. Any change of the
+// simulation's behaviour changes some of them; that is the signal for bumping kBehaviourVersion
+// (core/version.hpp), which keeps result stores from mixing runs of two behaviours.
+//
+// The hash is FNV-1a 64 (core/hash.hpp) over, for each sample in time order and each column of
+// kMetricColumns in order, the 64-bit pattern of the value (a double's IEEE bits, a counter's
+// value), least significant byte first: independent of the platform's byte order, sensitive to the
+// last bit of every metric. The runs take about 0.1 s together in a release build.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mcswarm/core/hash.hpp"
+#include "mcswarm/core/version.hpp"
+#include "mcswarm/sim/simulation.hpp"
+
+namespace mcswarm {
+namespace {
+
+std::uint64_t fingerprint(const std::vector<SecondSample>& series) {
+  Fnv1a64 hash;
+  for (const SecondSample& sample : series)
+    for (const MetricColumn& column : kMetricColumns)
+      std::visit(
+          [&](auto member) {
+            if constexpr (std::is_same_v<decltype(member), double SecondSample::*>)
+              hash.add(std::bit_cast<std::uint64_t>(sample.*member));
+            else
+              hash.add(static_cast<std::uint64_t>(sample.*member));
+          },
+          column.member);
+  return hash.value();
+}
+
+struct GoldenRun {
+  std::string name;
+  CohesionPolicy policy;
+  LinkModel link;
+  std::uint64_t seed;
+  std::uint64_t expected;  ///< the fingerprint of behaviour version kGoldenBehaviourVersion
+};
+
+// The behaviour version these fingerprints belong to: when they change on purpose, bump
+// kBehaviourVersion and set this to it along with the new fingerprints. Version 1 is the behaviour
+// of commit 0abdc5c (checked: `mcswarm run` of that build writes the same per-second CSV).
+constexpr int kGoldenBehaviourVersion = 1;
+
+std::vector<GoldenRun> golden_runs() {
+  const LinkModel quarter{PaperLinkModel::with_k(0.25)};
+  const LinkModel one{PaperLinkModel::with_k(1.0)};
+  return {
+      {"none, k = 1/4, seed 1", NoCohesion{}, quarter, 1, 0xcaec2cdf210983ecULL},
+      {"constant, k = 1/4, seed 1", ConstantCohesion{}, quarter, 1, 0xe9e083cba2372d3eULL},
+      {"half, k = 1/4, seed 1", HalfCohesion{}, quarter, 1, 0xf2fb51550d28a479ULL},
+      {"mixed, k = 1/4, seed 1", MixedCriticalityCohesion{}, quarter, 1, 0x82720352f8965893ULL},
+      {"none, k = 1, seed 2", NoCohesion{}, one, 2, 0xf736b884eaacaeb4ULL},
+      {"constant, k = 1, seed 2", ConstantCohesion{}, one, 2, 0x5aafb3debca741c9ULL},
+      {"half, k = 1, seed 2", HalfCohesion{}, one, 2, 0x2344adc68b87ea8aULL},
+      {"mixed, k = 1, seed 2", MixedCriticalityCohesion{}, one, 2, 0xc73b527f8b9fc09dULL},
+      {"mixed, perfect link, seed 3", MixedCriticalityCohesion{}, LinkModel{PerfectLink{}}, 3, 0xc3239fcad6ca9b70ULL},
+  };
+}
+
+TEST(GoldenFingerprints, EveryPolicyStillBehavesAsBehaviourVersionSays) {
+  ASSERT_EQ(kBehaviourVersion, kGoldenBehaviourVersion)
+      << "kBehaviourVersion was bumped: set kGoldenBehaviourVersion and the fingerprints below to the new behaviour's";
+  for (const GoldenRun& run : golden_runs()) {
+    SimulationSettings settings;
+    settings.cohesion = run.policy;
+    settings.link = run.link;
+    settings.seed = run.seed;
+    settings.duration = seconds_to_ticks(60);
+    Simulation simulation(settings);
+    simulation.run();
+    ASSERT_EQ(simulation.series().size(), 60U) << run.name;
+    const std::uint64_t actual = fingerprint(simulation.series());
+    EXPECT_EQ(actual, run.expected) << fmt::format(
+        "golden fingerprint of the 60 s run '{}' changed: expected 0x{:016x}, now 0x{:016x}.\n"
+        "If this change of behaviour is intended, bump kBehaviourVersion (src/mcswarm/core/version.hpp) and update "
+        "these fingerprints (tests/sim/golden_fingerprint_test.cpp) in the same commit; otherwise it is a bug.",
+        run.name, run.expected, actual);
+  }
+}
+
+TEST(GoldenFingerprints, TheFingerprintSeesTheLastBitOfEveryColumn) {
+  std::vector<SecondSample> series(3);
+  const std::uint64_t reference = fingerprint(series);
+  for (const MetricColumn& column : kMetricColumns) {
+    std::vector<SecondSample> changed = series;
+    std::visit(
+        [&](auto member) {
+          if constexpr (std::is_same_v<decltype(member), double SecondSample::*>)
+            changed[2].*member = std::bit_cast<double>(std::uint64_t{1});  // the smallest subnormal
+          else
+            changed[2].*member = 1;
+        },
+        column.member);
+    EXPECT_NE(fingerprint(changed), reference) << column.name;
+  }
+}
+
+}  // namespace
+}  // namespace mcswarm
