@@ -84,8 +84,31 @@ double unix_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+struct ClaimSession::Statements {
+  explicit Statements(const Database& db)
+      : owners(db, "SELECT owner, machine, pid, process_start, heartbeat FROM owners WHERE owner != ?",
+               "reading the owners"),
+        remove_claims(db, "DELETE FROM claims WHERE owner = ?", "taking over a dead sweep's claims"),
+        remove_owner(db, "DELETE FROM owners WHERE owner = ?", "removing a dead sweep"),
+        remove_orphans(db, "DELETE FROM claims WHERE owner NOT IN (SELECT owner FROM owners)",
+                       "removing orphaned claims"),
+        state(db, "SELECT (SELECT 1 FROM runs WHERE run_id = ?1), (SELECT owner FROM claims WHERE run_id = ?1)",
+              "looking up a run's claim"),
+        claim(db, "INSERT INTO claims (run_id, owner) VALUES (?, ?)", "claiming a run") {}
+
+  Statement owners;
+  Statement remove_claims;
+  Statement remove_owner;
+  Statement remove_orphans;
+  Statement state;
+  Statement claim;
+};
+
 ClaimSession::ClaimSession(ResultStore& store, std::vector<RunSpec> runs, ClaimOptions options)
-    : store_(store), runs_(std::move(runs)), options_(std::move(options)) {
+    : store_(store),
+      statements_(std::make_unique<Statements>(store.database())),
+      runs_(std::move(runs)),
+      options_(std::move(options)) {
   static std::atomic<int> sessions{0};
   const Claimant& me = options_.claimant;
   owner_ = fmt::format("{}:{}:{}:{}", me.host, me.pid, me.process_start, sessions++);
@@ -111,12 +134,10 @@ ClaimSession::~ClaimSession() {
   if (heartbeat_.joinable()) heartbeat_.join();
   try {
     write_transaction(store_.database(), "leaving the store's writers", [&] {
-      Statement remove_claims(store_.database(), "DELETE FROM claims WHERE owner = ?", "releasing claims");
-      remove_claims.bind(1, owner_);
-      remove_claims.run();
-      Statement remove_owner(store_.database(), "DELETE FROM owners WHERE owner = ?", "leaving the owners");
-      remove_owner.bind(1, owner_);
-      remove_owner.run();
+      statements_->remove_claims.bind(1, owner_);
+      statements_->remove_claims.run();
+      statements_->remove_owner.bind(1, owner_);
+      statements_->remove_owner.run();
     });
   } catch (const Error&) {
     // Left behind, the rows are removed by the next sweep: this process will not be alive.
@@ -128,9 +149,7 @@ double ClaimSession::now() const {
 }
 
 void ClaimSession::reap() const {
-  const Database& db = store_.database();
-  Statement owners(db, "SELECT owner, machine, pid, process_start, heartbeat FROM owners WHERE owner != ?",
-                   "reading the owners");
+  Statement& owners = statements_->owners;
   owners.bind(1, owner_);
   std::vector<std::string> dead;
   const double time = now();
@@ -139,16 +158,15 @@ void ClaimSession::reap() const {
     if (!owner_is_alive(owner, owners.column_double(4), options_.claimant, time, options_.heartbeat_timeout_s))
       dead.push_back(owners.column_text(0));
   }
+  owners.reset();
   for (const std::string& owner : dead) {
-    Statement remove_claims(db, "DELETE FROM claims WHERE owner = ?", "taking over a dead sweep's claims");
-    remove_claims.bind(1, owner);
-    remove_claims.run();
-    Statement remove_owner(db, "DELETE FROM owners WHERE owner = ?", "removing a dead sweep");
-    remove_owner.bind(1, owner);
-    remove_owner.run();
+    statements_->remove_claims.bind(1, owner);
+    statements_->remove_claims.run();
+    statements_->remove_owner.bind(1, owner);
+    statements_->remove_owner.run();
   }
   // Claims whose owner row is gone (its owner was removed as dead) are no one's.
-  db.exec("DELETE FROM claims WHERE owner NOT IN (SELECT owner FROM owners)", "removing orphaned claims");
+  statements_->remove_orphans.run();
 }
 
 SourceAnswer ClaimSession::next() {
@@ -168,9 +186,8 @@ SourceAnswer ClaimSession::next() {
     deferred = deferred_;
     found_stored = 0;
     reap();
-    Statement state(db, "SELECT (SELECT 1 FROM runs WHERE run_id = ?1), (SELECT owner FROM claims WHERE run_id = ?1)",
-                    "looking up a run's claim");
-    Statement claim(db, "INSERT INTO claims (run_id, owner) VALUES (?, ?)", "claiming a run");
+    Statement& state = statements_->state;
+    Statement& claim = statements_->claim;
     enum class Seen { kStored, kClaimed, kFree };
     const auto look = [&](const RunSpec& spec) {
       state.bind(1, spec.run_id);

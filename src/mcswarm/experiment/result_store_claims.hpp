@@ -22,6 +22,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stop_token>
@@ -33,6 +34,10 @@
 #include "mcswarm/experiment/result_store.hpp"
 
 namespace mcswarm {
+
+namespace store_detail {
+class Statement;
+}  // namespace store_detail
 
 /// Who a claimant is.
 struct Claimant {
@@ -90,7 +95,10 @@ class ClaimSession {
   void reap() const;
   void heartbeat_loop(const std::stop_token& stop);
 
+  struct Statements;  // prepared once: a claim is one short transaction per run
+
   ResultStore& store_;
+  std::unique_ptr<Statements> statements_;
   std::vector<RunSpec> runs_;
   ClaimOptions options_;
   std::string owner_;
