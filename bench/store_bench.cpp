@@ -3,8 +3,8 @@
 // BM_WriteRun: one finished run of 1200 per-second samples, written in one transaction (the
 // paper's study writes 1600 of these). BM_WriteRunTmpfs: the same on tmpfs, which separates
 // SQLite's own work from the fsync at each commit. BM_ClaimAndStore: what a sweep's store side (and
-// MPI rank 0) does per run: one claim transaction, then the run's transaction, which also removes
-// the claim; its rate is rank 0's commit throughput (docs/cluster.md). BM_ExportCsv: the export of
+// MPI rank 0) does per run of the paper's study: claim it, then store it; its rate is rank 0's
+// commit throughput (docs/cluster.md). BM_ExportCsv: the export of
 // 100 runs (120000 series rows).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -13,7 +13,7 @@
 #include <filesystem>
 
 #include "mcswarm/experiment/result_store.hpp"
-#include "mcswarm/experiment/result_store_claims.hpp"
+#include "mcswarm/experiment/study.hpp"
 
 namespace mcswarm {
 namespace {
@@ -90,30 +90,27 @@ void BM_WriteRunTmpfs(benchmark::State& state) {
 }
 BENCHMARK(BM_WriteRunTmpfs)->Unit(benchmark::kMillisecond);
 
-// Per run: claim it (one transaction), store it (another, which drops the claim).
+// Rank 0's work per run, as StudySession does it for a sweep or an MPI job: claim the next run of
+// the paper's study (one transaction), then store its record (its effective config computed from
+// the config and the run's assignments, one transaction that also drops the claim).
 void BM_ClaimAndStore(benchmark::State& state) {
   const auto dir = fresh_dir(std::filesystem::temp_directory_path(), "claim");
   {
-    constexpr std::size_t kRuns = 20000;  // more than any benchmark iteration count here
-    std::vector<RunSpec> runs(kRuns);
-    std::vector<std::string> configs(kRuns);
-    for (std::size_t i = 0; i < kRuns; ++i) {
-      configs[i] = config_of(i);
-      runs[i].position = i;
-      runs[i].run_id = run_id_for(configs[i], kBehaviourVersion);
-    }
-    ResultStore store = ResultStore::open_study(dir / "bench.sqlite", kIdentity);
-    ClaimSession claims(store, runs);
+    const ConfigSource source = builtin_config_source();  // 1600 runs: more than the iterations here
+    StudyOptions options;
+    options.database = dir / "bench.sqlite";
+    const StudyPlan plan = plan_study(source, options);
+    StudySession session(source, plan, options);
     RunRecord record = synthetic_record(0);
     std::size_t stored = 0;
     for (auto _ : state) {
-      const SourceAnswer answer = claims.next();
+      const SourceAnswer answer = session.next();
       if (!answer.spec) {
         state.SkipWithError("ran out of runs");
         break;
       }
       record.spec = *answer.spec;
-      store.write_run(record, configs[answer.spec->position]);
+      session.store(record);
       ++stored;
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(stored));  // items/s = runs stored per second

@@ -144,8 +144,6 @@ class ResultStore {
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
   /// What the user should know about the store (e.g. it was copied without its -wal file).
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
-  /// The identity this store was opened with by open_study (empty config text for open_existing).
-  [[nodiscard]] const StudyIdentity& identity() const { return identity_; }
 
   /// The study's base config text, as recorded when the store was created.
   [[nodiscard]] std::string study_config_text() const;
