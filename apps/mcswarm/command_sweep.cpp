@@ -42,9 +42,9 @@ void add_sweep_command(CLI::App& app) {
   auto options = std::make_shared<SweepCommandOptions>();
   CLI::App* command = app.add_subcommand(
       "sweep",
-      "Run every run of the config's sweep axes (by default the paper's 4 policies x 4 k x 100 arenas) into a "
-      "SQLite result store that does not hold it yet; run it again after an interruption to finish the rest, or "
-      "with a larger sweep to grow the study. Several sweeps on one store share the work");
+      "Run the runs of the config's sweep axes (by default the paper's 4 policies x 4 k x 100 arenas) that the "
+      "SQLite result store does not hold yet; run it again after an interruption to finish the rest, or with a larger "
+      "sweep to grow the study. Several sweeps on one store share the work");
   options->config.add_to(*command, /*run_overrides=*/false);
   command->add_option("--db", options->database, "The result store (SQLite); created if missing")->required();
   options->study.add_to(*command);
