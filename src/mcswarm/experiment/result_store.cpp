@@ -292,7 +292,7 @@ struct ResultStore::Impl {
 
   // Prepared once per connection: write_run is called for every run of a study.
   void prepare_writes() {
-    find_run.emplace(db, "SELECT behaviour_version, config, policy, k, seed FROM runs WHERE run_id = ?",
+    find_run.emplace(db, "SELECT behaviour_version, config FROM runs WHERE run_id = ?",
                      "looking up a run");
     insert_run.emplace(db,
                        "INSERT INTO runs (run_id, policy, k, seed, behaviour_version, program_version, config, "

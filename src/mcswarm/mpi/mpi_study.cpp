@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
-#include <limits>
 #include <thread>
 #include <unordered_map>
 
@@ -148,9 +147,8 @@ RunRecord decode_record(std::string_view bytes, std::uint64_t& position) {
   return record;
 }
 
-std::string encode_failure(std::uint64_t position, std::string_view message) {
+std::string encode_failure(std::string_view message) {
   Writer out;
-  out.put(position);
   out.put_text(message);
   return out.bytes();
 }
@@ -230,26 +228,26 @@ StudyOutcome serve(const StudyOptions& options, const StudyPlan& plan, StudySess
       }
       case kResult: {
         std::uint64_t position = 0;
-        RunRecord record = decode_record(bytes, position);
-        const auto spec = by_position.find(position);
-        if (spec == by_position.end()) {
-          record_failure(fmt::format("rank {} sent the result of run #{}, which this study does not have", worker, position));
-          break;
-        }
-        record.spec = *spec->second;
         try {
+          RunRecord record = decode_record(bytes, position);
+          const auto spec = by_position.find(position);
+          if (spec == by_position.end())
+            fail_runtime("rank {} sent the result of run #{}, which this study does not have", worker, position);
+          record.spec = *spec->second;
           session.store(record);
           if (progress) progress->run_finished();
         } catch (const std::exception& error) {
-          record_failure(fmt::format("run {} ({}) could not be stored: {}", record.spec.run_id, record.spec.key(),
-                                     error.what()));
+          record_failure(fmt::format("run #{} from rank {} could not be stored: {}", position, worker, error.what()));
         }
         break;
       }
       case kFailure: {
-        Reader in(bytes);
-        (void)in.get<std::uint64_t>();
-        record_failure(fmt::format("rank {}: {}", worker, in.get_text()));
+        try {
+          Reader in(bytes);
+          record_failure(fmt::format("rank {}: {}", worker, in.get_text()));
+        } catch (const std::exception& error) {
+          record_failure(fmt::format("rank {} failed: {}", worker, error.what()));
+        }
         break;
       }
       case kDone:
@@ -304,7 +302,7 @@ void work(const ConfigSource& source, const StudyOptions& options, const std::ve
   try {
     (void)run_batch(request, {.jobs = options.jobs, .cancel = options.cancel}, make_run_function(source), deliver);
   } catch (const std::exception& error) {
-    send(encode_failure(std::numeric_limits<std::uint64_t>::max(), error.what()), kRoot, kFailure);
+    send(encode_failure(error.what()), kRoot, kFailure);
   }
   send({}, kRoot, kDone);
 }

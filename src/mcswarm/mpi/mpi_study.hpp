@@ -19,7 +19,7 @@
 //   0 -> worker  kRetry    (empty)                      nothing now: only runs claimed elsewhere are left
 //   0 -> worker  kStop     (empty)                      nothing left (or stopping)
 //   worker -> 0  kResult   a serialized RunRecord       a finished run
-//   worker -> 0  kFailure  position (u64) + message     a run (or the worker) failed
+//   worker -> 0  kFailure  message                      a run (or the worker) failed
 //   worker -> 0  kDone     (empty)                      this worker sends nothing more
 // Waiting is by polling with short sleeps, never a blocking call that spins, so that an idle rank 0
 // (or a worker waiting for its next run) does not take a core from the workers.
