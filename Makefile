@@ -51,7 +51,7 @@ docs: configure
 	$(MCSWARM) config docs --out docs/config.md
 
 # The library and tests built with clang instead of g++: the same tests, known answers and
-# series digests must pass, i.e. the results do not depend on the compiler (docs/determinism.md).
+# golden fingerprints must pass, i.e. the results do not depend on the compiler (docs/determinism.md).
 test-clang:
 	$(MAKE) test PRESET=clang
 

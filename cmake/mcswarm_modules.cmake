@@ -38,6 +38,18 @@ else()
   add_library(mcswarm_toml INTERFACE)
   target_link_libraries(mcswarm_toml INTERFACE tomlplusplus::tomlplusplus)
 endif()
+# The program version (core/version.hpp): `git describe` of the sources, re-read on every build so
+# that it follows HEAD and the working tree; the header changes (and version.cpp recompiles) only
+# when the version does.
+set(_git_version_header ${PROJECT_BINARY_DIR}/generated/mcswarm_git_version.hpp)
+add_custom_target(mcswarm_git_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_git_version_header}
+          -DFALLBACK=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${_git_version_header}
+  COMMENT "Reading the program version (git describe)" VERBATIM)
+add_dependencies(mcswarm_core mcswarm_git_version)
+target_include_directories(mcswarm_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
 get_target_property(_experiment_type mcswarm_experiment TYPE)
 if(_experiment_type STREQUAL "INTERFACE_LIBRARY")
   target_link_libraries(mcswarm_experiment INTERFACE mcswarm_toml SQLite::SQLite3)

@@ -10,6 +10,7 @@ packages=(
   g++ clang cmake ninja-build make pkg-config
   libfmt-dev libcli11-dev libtomlplusplus-dev libsqlite3-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-scipy python3-mpmath
   chromium
   python3-dev pybind11-dev python3-pybind11 python3-pandas python3-pytest

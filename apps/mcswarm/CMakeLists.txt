@@ -14,3 +14,7 @@ target_compile_definitions(mcswarm_cli_objects PRIVATE MCSWARM_SOURCE_TOOLS_DIR=
 add_executable(mcswarm_cli main.cpp)
 set_target_properties(mcswarm_cli PROPERTIES OUTPUT_NAME mcswarm)
 target_link_libraries(mcswarm_cli PRIVATE mcswarm_cli_objects)
+if(MCSWARM_HAVE_MPI)
+  target_link_libraries(mcswarm_cli_objects PUBLIC mcswarm_mpi)
+  target_compile_definitions(mcswarm_cli_objects PUBLIC MCSWARM_HAVE_MPI=1)
+endif()

@@ -17,6 +17,7 @@
 #include "interrupt.hpp"
 #include "mcswarm/core/closest_match.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/version.hpp"
 
 namespace mcswarm::cli {
 
@@ -99,11 +100,12 @@ struct ParsedWithoutRunning {};
 }  // namespace
 
 std::unique_ptr<CLI::App> make_app() {
+  const std::string version = fmt::format("{} (behaviour version {})", program_version(), kBehaviourVersion);
   auto app = std::make_unique<CLI::App>(
-      "mcswarm " MCSWARM_VERSION
+      "mcswarm " + version +
       ": a deterministic simulator of Pi-Puck swarms exploring an arena over a mixed-criticality TDMA radio\n"
       "(Signer & Gray, \"Adaptive Application Behaviour for Robot Swarms using Mixed-Criticality\", AREA 2023).");
-  app->set_version_flag("--version", MCSWARM_VERSION);
+  app->set_version_flag("--version", "mcswarm " + version);
   app->require_subcommand(1);
   app->fallthrough(false);
   app->footer("Exit status: 0 success, 1 a run or I/O failure, 2 a usage, config or input error, 130 interrupted.");

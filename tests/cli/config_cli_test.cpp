@@ -93,10 +93,12 @@ TEST_F(ConfigCli, ASweepOverLinkModelsFromTheBuiltInConfig) {
   EXPECT_THAT(sweep.out, HasSubstr("3 runs in"));
   ASSERT_EQ(run_mcswarm({"export", "--db", path("models.sqlite"), "--csv", path("csv")}).exit_code, 0);
   const std::string runs = read_whole_file(path("csv/runs.csv"));
-  EXPECT_THAT(runs, HasSubstr("run_id,policy,k,seed,radio.link.model\n"));
-  EXPECT_THAT(runs, HasSubstr(",paper\n"));
-  EXPECT_THAT(runs, HasSubstr(",perfect\n"));
-  EXPECT_THAT(runs, HasSubstr(",unit-disc\n"));
+  // Every key that differs between the runs is a column: the model and each model's own keys.
+  EXPECT_THAT(runs, HasSubstr("run_id,policy,k,seed,behaviour_version,radio.link.d0,radio.link.k,radio.link.model,"
+                              "radio.link.pdr,radio.link.pdr_max,radio.link.range\n"));
+  EXPECT_THAT(runs, HasSubstr(",0.5,0.25,paper,,0.95,\n"));
+  EXPECT_THAT(runs, HasSubstr(",,,perfect,,,\n"));
+  EXPECT_THAT(runs, HasSubstr(",,,unit-disc,1,,2\n"));
 }
 
 TEST_F(ConfigCli, AFullStandardOutputIsAnError) {

@@ -56,16 +56,17 @@ TEST(TraceCli, AStoredRunReproducesItsMetricsExactly) {
   const auto dir = fresh_dir("trace-cli");
   const auto db = stored_study(dir);
   const ResultStore store = ResultStore::open_existing(db);
-  for (std::size_t run : {0u, 3u}) {
-    const auto trace_path = dir / ("run" + std::to_string(run) + ".trace");
-    const auto result = run_mcswarm({"trace", "--db", db.string(), "--run", std::to_string(run), "-o", trace_path.string()});
+  const std::vector<StoredRun> runs = store.load_runs();
+  ASSERT_EQ(runs.size(), 4u);
+  for (const StoredRun& info : {runs.front(), runs.back()}) {
+    const auto trace_path = dir / (info.run_id + ".trace");
+    const auto result = run_mcswarm({"trace", "--db", db.string(), "--run", info.run_id, "-o", trace_path.string()});
     ASSERT_EQ(result.exit_code, 0) << result.err;
     EXPECT_THAT(result.out, HasSubstr("reproduced: 20 samples equal the stored ones"));
     const Trace trace = read_trace_file(trace_path);
-    const std::vector<SecondSample> stored = store.load_series(run);
+    const std::vector<SecondSample> stored = store.load_series(info.run_id);
     ASSERT_EQ(stored.size(), 20u);
     EXPECT_EQ(first_series_difference(stored, trace_samples(trace)), "");
-    const StoredRun& info = store.load_runs()[run];
     EXPECT_EQ(trace.header.policy, info.policy);
     EXPECT_EQ(trace.header.seed, info.seed);
     EXPECT_THAT(trace.header.config_text, HasSubstr(info.policy));
@@ -75,13 +76,16 @@ TEST(TraceCli, AStoredRunReproducesItsMetricsExactly) {
 TEST(TraceCli, AnAlteredStoreIsCaughtAtItsFirstDifference) {
   const auto dir = fresh_dir("trace-cli-altered");
   const auto db = stored_study(dir);
-  execute(db, "UPDATE series SET coverage = coverage + 1e-9 WHERE run_id = 2 AND time_s >= 7");
-  const auto result = run_mcswarm({"trace", "--db", db.string(), "--run", "2", "-o", (dir / "t.trace").string()});
+  std::vector<StoredRun> runs = ResultStore::open_existing(db).load_runs();
+  ASSERT_EQ(runs.size(), 4u);
+  const std::string altered = runs[2].run_id;
+  execute(db, "UPDATE series SET coverage = coverage + 1e-9 WHERE run_id = '" + altered + "' AND time_s >= 7");
+  const auto result = run_mcswarm({"trace", "--db", db.string(), "--run", altered, "-o", (dir / "t.trace").string()});
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_THAT(result.err, HasSubstr("run 2 of"));
+  EXPECT_THAT(result.err, HasSubstr("run " + altered + " of"));
   EXPECT_THAT(result.err, HasSubstr("first at t = 7 s, coverage"));
   // The other runs are untouched and still reproduce.
-  EXPECT_EQ(run_mcswarm({"trace", "--db", db.string(), "--run", "1", "-o", (dir / "t1.trace").string()}).exit_code, 0);
+  EXPECT_EQ(run_mcswarm({"trace", "--db", db.string(), "--run", runs[1].run_id, "-o", (dir / "t1.trace").string()}).exit_code, 0);
 }
 
 TEST(TraceCli, AMissingRunIsNamed) {
@@ -90,7 +94,7 @@ TEST(TraceCli, AMissingRunIsNamed) {
   const auto result = run_mcswarm({"trace", "--db", db.string(), "--run", "9", "-o", (dir / "t.trace").string()});
   EXPECT_NE(result.exit_code, 0);
   EXPECT_THAT(result.err, HasSubstr("--run 9 is not in"));
-  EXPECT_THAT(result.err, HasSubstr("4 runs, ids 0 .. 3"));
+  EXPECT_THAT(result.err, HasSubstr("it holds 4 runs"));
 }
 
 TEST(ViewCli, ThePageIsSelfContained) {

@@ -72,8 +72,8 @@ class CompareStudies : public ::testing::Test {
     std::vector<SweepAxis> axes = testing::paper_axes({kKs.begin(), kKs.end()}, kSeeds);
     axes[0].values.resize(policies);
     const auto path = dir_ / name;
-    ResultStore store = ResultStore::open(path, {"[radio.link]\nk = 1.0\n", "test", describe_sweep(axes)});
-    for (const RunSpec& spec : expand_sweep(axes)) {
+    ResultStore store = ResultStore::open_study(path, testing::synthetic_study());
+    for (const RunSpec& spec : testing::identified_sweep(axes)) {
       const std::string policy = std::get<std::string>(*spec.find("explorer.cohesion"));
       const double k = std::get<double>(*spec.find("radio.link.k"));
       RunRecord record;
@@ -89,7 +89,7 @@ class CompareStudies : public ::testing::Test {
         sample.coverage = coverage(p, kk, t, static_cast<std::int64_t>(record.seed));
         record.series.push_back(sample);
       }
-      store.write_run(record);
+      store.write_run(record, testing::synthetic_config(spec));
     }
     return path;
   }

@@ -1,6 +1,7 @@
 #include "mcswarm/experiment/config.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -101,6 +102,27 @@ Override parse_assignment(std::string_view text, std::string_view flag) {
   }
   return {std::string(text.substr(0, equals)), std::string(text.substr(equals + 1)),
           fmt::format("{} {}", flag, abbreviated(text))};
+}
+
+Assignment parse_scalar_assignment(std::string_view text) {
+  const auto equals = text.find('=');
+  if (equals == std::string_view::npos || equals == 0) {
+    fail("'{}' is not an assignment: expected key.path=value, e.g. radio.link.k=0.5", abbreviated(text));
+  }
+  std::string key(text.substr(0, equals));
+  const std::string_view value_text = text.substr(equals + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse(fmt::format("value = {}", value_text));
+  } catch (const toml::parse_error&) {
+    return {std::move(key), std::string(value_text)};  // a bare word: a string
+  }
+  const toml::node& node = *parsed.get("value");
+  if (const auto* b = node.as_boolean()) return {std::move(key), b->get()};
+  if (const auto* i = node.as_integer()) return {std::move(key), i->get()};
+  if (const auto* f = node.as_floating_point()) return {std::move(key), f->get()};
+  if (const auto* str = node.as_string()) return {std::move(key), str->get()};
+  fail("'{}': only a boolean, a number or a string can be compared", abbreviated(text));
 }
 
 }  // namespace mcswarm

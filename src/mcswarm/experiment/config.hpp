@@ -83,4 +83,8 @@ std::string resolved_config_text(const ConfigSource& source);
 /// "<flag> key=value". Fails naming the text if there is no '='.
 Override parse_assignment(std::string_view text, std::string_view flag = "--set");
 
+/// `key=value` with one scalar value (a boolean, a number, a string; a bare word is a string), for
+/// conditions on stored runs (`export --where`). Fails naming the text if it is not of that form.
+Assignment parse_scalar_assignment(std::string_view text);
+
 }  // namespace mcswarm

@@ -1,5 +1,9 @@
 #include "mcswarm/experiment/run.hpp"
 
+#include <string>
+
+#include "mcswarm/core/version.hpp"
+
 namespace mcswarm {
 
 RunSummary summarise(const Simulation& simulation) {
@@ -61,7 +65,7 @@ Simulation run_experiment(const ExperimentConfig& config, const RunOptions& opti
 
 TraceHeader make_trace_header(const ExperimentConfig& config, std::string config_text) {
   TraceHeader header;
-  header.program_version = MCSWARM_VERSION;
+  header.program_version = std::string(program_version());
   header.seed = config.seed;
   header.config_text = std::move(config_text);
   header.policy = cohesion_policy_name(config.cohesion);

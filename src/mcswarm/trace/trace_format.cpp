@@ -14,6 +14,7 @@
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/version.hpp"
 
 namespace mcswarm {
 
@@ -816,7 +817,7 @@ Trace decode_trace(std::string_view bytes, std::string_view name) {
   const std::uint32_t version = le32(bytes, 8);
   if (version != kTraceFormatVersion) {
     fail("trace '{}' has format version {}, which this mcswarm ({}) cannot read: it reads version {} only; {}", name,
-         version, MCSWARM_VERSION, kTraceFormatVersion,
+         version, program_version(), kTraceFormatVersion,
          version < kTraceFormatVersion ? "re-create the trace with this mcswarm (mcswarm run --trace, or mcswarm trace --db)"
                                        : "read it with the newer mcswarm that wrote it");
   }
