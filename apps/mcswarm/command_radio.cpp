@@ -192,9 +192,11 @@ void add_radio_command(CLI::App& app) {
       "  table round takes one round (N ticks) plus the wait for the first own slot.");
 
   const auto* nodes_group = "Nodes";
-  o->nodes_option = command->add_option("--nodes", o->nodes, "Number of nodes, 2..64 (with --positions: must match the file)")
+  o->nodes_option = command->add_option("--nodes", o->nodes,
+                                        fmt::format("Number of nodes, 2..{} (with --positions: must match the file)",
+                                                    kMaxRadioNodes))
                         ->capture_default_str()
-                        ->check(CLI::Range(2, 64))
+                        ->check(CLI::Range(std::size_t{2}, kMaxRadioNodes))
                         ->group(nodes_group);
   o->layout_option = command->add_option("--layout", o->layout,
                                          "Where the nodes are: line (node i at (i * spacing, 0)), circle (evenly on a "

@@ -229,7 +229,7 @@ TEST(RadioExperiment, ValidateNamesWhatIsWrong) {
   EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("buffer 1 has period 0 ticks"));
   config = paper_line(0.5, PerfectLink{});
   config.positions.resize(1);
-  EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("2..64 nodes, not 1"));
+  EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("2..1024 nodes, not 1"));
   config = paper_line(0.5, PerfectLink{});
   config.positions.resize(5);  // the paper's 9 acks cannot come from 4 peers
   EXPECT_THAT(error_of([&] { config.validate(); }), HasSubstr("radio.mac.buffers[0].target_acks must be <= 4"));

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <new>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "mcswarm/core/error.hpp"
@@ -66,7 +67,7 @@ TEST(MacProtocol, ForwardsToTheMixedCriticalityMac) {
   EXPECT_FALSE(mac.last_settlement().has_value());
   // A payload from node 7 in tick 8 reaches the application.
   Frame incoming{.sender = NodeId(7), .payload = message(9), .buffer = BufferId(1), .queue_tick = Tick(4)};
-  const auto got = mac.receive(Tick(8), Reception{.frame = incoming});
+  const auto got = mac.receive(Tick(8), Reception{.frame = FrameRef(incoming)});
   ASSERT_TRUE(got.has_value());
   EXPECT_EQ(got->sender, NodeId(7));
   EXPECT_EQ(got->payload, message(9));
@@ -94,26 +95,29 @@ TEST(MacProtocol, ConstructionValidatesTheSettings) {
   EXPECT_THROW((void)MacProtocol(NodeId(0), 10, MixedCriticalitySettings{}).buffer_id("nope"), Error);
 }
 
-TEST(MacProtocol, LawTheTickPathDoesNotAllocateOnceQueuesAreWarm) {
-  // Ten nodes 0.5 m apart with k = 1/8 (queues stay short) and the paper's traffic rate: one
-  // message per node per second into each buffer. 20000 ticks to warm up, then 20000 counted.
-  constexpr std::size_t kNodes = 10;
+/// Runs `nodes` mixed-criticality MACs on a line 0.5 m apart over `link` for 40000 ticks, each node
+/// queueing one message into each buffer every `period` ticks; returns the heap allocations of the
+/// last 20000 ticks (after 20000 to warm up) and the payloads delivered.
+std::pair<std::size_t, std::size_t> allocations_of_warm_ticks(std::size_t nodes, const LinkModel& link,
+                                                              std::int64_t period) {
+  MixedCriticalitySettings settings;
+  for (BufferSettings& b : settings.buffers) b.target_acks = static_cast<std::uint32_t>(nodes - 1);
   std::vector<MacProtocol> macs;
-  for (std::size_t i = 0; i < kNodes; ++i) macs.emplace_back(NodeId(static_cast<std::uint16_t>(i)), kNodes, MixedCriticalitySettings{});
-  SlotMedium medium(PaperLinkModel::with_k(0.125), 3, kNodes);
+  for (std::size_t i = 0; i < nodes; ++i) macs.emplace_back(NodeId(static_cast<std::uint16_t>(i)), nodes, settings);
+  SlotMedium medium(link, 3, nodes);
   std::vector<Vec2> positions;
-  for (std::size_t i = 0; i < kNodes; ++i) positions.push_back({0.5 * static_cast<double>(i), 0.0});
-  std::array<std::optional<Frame>, kNodes> outgoing{};
-  std::array<Reception, kNodes> received{};
+  for (std::size_t i = 0; i < nodes; ++i) positions.push_back({0.5 * static_cast<double>(i), 0.0});
+  std::vector<std::optional<Frame>> outgoing(nodes);
+  std::vector<Reception> received(nodes);
   std::size_t delivered = 0;
   const auto run = [&](std::int64_t from, std::int64_t to) {
     for (std::int64_t tc = from; tc <= to; ++tc) {
       const Tick t(tc);
-      for (std::size_t i = 0; i < kNodes; ++i) outgoing[i] = macs[i].act(t);
+      for (std::size_t i = 0; i < nodes; ++i) outgoing[i] = macs[i].act(t);
       medium.deliver(t, outgoing, positions, received);
-      for (std::size_t i = 0; i < kNodes; ++i) {
+      for (std::size_t i = 0; i < nodes; ++i) {
         if (macs[i].receive(t, received[i])) ++delivered;
-        if ((tc + static_cast<std::int64_t>(10 * i)) % 100 == 0) {
+        if ((tc + static_cast<std::int64_t>(10 * i)) % period == 0) {
           macs[i].queue(BufferId(0), message(1), t);
           macs[i].queue(BufferId(1), message(2), t);
         }
@@ -123,8 +127,23 @@ TEST(MacProtocol, LawTheTickPathDoesNotAllocateOnceQueuesAreWarm) {
   run(1, 20000);
   const std::size_t before = g_allocations.load();
   run(20001, 40000);
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  return {g_allocations.load() - before, delivered};
+}
+
+TEST(MacProtocol, LawTheTickPathDoesNotAllocateOnceQueuesAreWarm) {
+  // The paper's setting: ten nodes with k = 1/8 (queues stay short) and the paper's traffic rate,
+  // one message per node per second into each buffer.
+  const auto [allocations, delivered] = allocations_of_warm_ticks(10, PaperLinkModel::with_k(0.125), 100);
+  EXPECT_EQ(allocations, 0u);
   EXPECT_GT(delivered, 10000u);
+}
+
+TEST(MacProtocol, LawTheTickPathDoesNotAllocateBeyondSixtyFourNodes) {
+  // 200 nodes: frames carry 200 ack bits (four words) and every reception refers to the one frame
+  // sent; perfect links and one message per node per 1000 ticks into each buffer keep queues short.
+  const auto [allocations, delivered] = allocations_of_warm_ticks(200, PerfectLink{}, 1000);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(delivered, 100000u);
 }
 
 }  // namespace

@@ -43,8 +43,10 @@ const LinkScript kAllLinksFail = [](std::int64_t, std::size_t, std::size_t) { re
 
 class ScriptedNetwork {
  public:
-  explicit ScriptedNetwork(const MixedCriticalitySettings& settings = {}) {
-    for (std::size_t i = 0; i < kNodes; ++i) macs_.emplace_back(node(i), kNodes, settings);
+  /// `nodes` nodes with one slot per node (node i sends in ticks t = i + 1, i + 1 + nodes, ...).
+  explicit ScriptedNetwork(const MixedCriticalitySettings& settings = {}, std::size_t nodes = kNodes)
+      : sent_(nodes), got_(nodes) {
+    for (std::size_t i = 0; i < nodes; ++i) macs_.emplace_back(node(i), nodes, settings);
   }
 
   MixedCriticalityMac& operator[](std::size_t i) { return macs_[i]; }
@@ -59,16 +61,16 @@ class ScriptedNetwork {
     ++t_;
     const Tick t(t_);
     std::optional<std::size_t> sender;
-    for (std::size_t i = 0; i < kNodes; ++i) {
+    for (std::size_t i = 0; i < macs_.size(); ++i) {
       sent_[i] = macs_[i].act(t);
       if (sent_[i]) {
         ASSERT_FALSE(sender.has_value()) << "one owner per slot: one frame per tick";
         sender = i;
       }
     }
-    for (std::size_t r = 0; r < kNodes; ++r) {
+    for (std::size_t r = 0; r < macs_.size(); ++r) {
       Reception reception;
-      if (sender && r != *sender && link(t_, *sender, r)) reception.frame = sent_[*sender];
+      if (sender && r != *sender && link(t_, *sender, r)) reception.frame = FrameRef(*sent_[*sender]);
       got_[r] = macs_[r].receive(t, reception);
     }
   }
@@ -80,8 +82,8 @@ class ScriptedNetwork {
  private:
   std::vector<MixedCriticalityMac> macs_;
   std::int64_t t_ = 0;
-  std::array<std::optional<Frame>, kNodes> sent_{};
-  std::array<std::optional<ReceivedMessage>, kNodes> got_{};
+  std::vector<std::optional<Frame>> sent_;
+  std::vector<std::optional<ReceivedMessage>> got_;
 };
 
 const BufferId kPosition(0);
@@ -441,6 +443,80 @@ TEST(MixedCriticalityMac, ScenarioEveryOwnSlotSendsSomethingAndOtherSlotsNothing
 }
 
 // ---------------------------------------------------------------------------------------------
+// Bit-fields beyond 64 nodes: ack sets of node ids and delayed-ack bits of slots past one word
+
+/// The paper's two buffers for `nodes` nodes: every message needs an ack from every peer.
+MixedCriticalitySettings every_peer_acks(std::size_t nodes) {
+  MixedCriticalitySettings s;
+  for (BufferSettings& b : s.buffers) b.target_acks = static_cast<std::uint32_t>(nodes - 1);
+  return s;
+}
+
+TEST(MixedCriticalityMac, ScenarioHundredNodesConfirmWithAllNinetyNineAcksInOneRound) {
+  // 100 nodes, node i sends in ticks i + 1, i + 101, ... Node 70 queues M before tick 1, sends it at
+  // t = 71; nodes 71..99 answer in t = 72..100 and nodes 0..69 in t = 101..170 (the next round);
+  // its next own slot t = 171 confirms it with 99 acks.
+  constexpr std::size_t kMany = 100;
+  ScriptedNetwork net(every_peer_acks(kMany), kMany);
+  net[70].queue(kCoverage, message(1), Tick(0));
+  net.run_until(71, kAllLinksWork);
+  ASSERT_TRUE(net.sent(70).has_value());
+  EXPECT_EQ(net.sent(70)->acks.size(), kMany);
+  for (std::size_t r : {0u, 63u, 64u, 65u, 99u}) EXPECT_TRUE(net[r].pending_acks().test(70)) << r;
+  net.run_until(81, kAllLinksWork);
+  ASSERT_TRUE(net.sent(80).has_value());
+  EXPECT_TRUE(net.sent(80)->acks.test(70));  // bit 70: beyond the first 64-bit word
+  EXPECT_EQ(net.sent(80)->acks.count(), 1u);
+  net.run_until(100, kAllLinksWork);
+  EXPECT_EQ(net[70].head_acks(kCoverage), 29u);  // nodes 71..99 so far
+  net.run_until(170, kAllLinksWork);
+  EXPECT_EQ(net[70].head_acks(kCoverage), 99u);
+  EXPECT_EQ(net[70].queue_length(kCoverage), 1u);  // removed lazily, at the next own slot
+  net.step(kAllLinksWork);  // t = 171
+  ASSERT_TRUE(net[70].last_settlement().has_value());
+  EXPECT_EQ(net[70].last_settlement()->outcome, Settlement::Outcome::kConfirmed);
+  EXPECT_EQ(net[70].last_settlement()->transmissions, 1u);
+}
+
+TEST(MixedCriticalityMac, ScenarioHundredNodesOneLostAckBeyondSixtyFourBlocksTheConfirmation) {
+  // As above, but node 99's frame at t = 100 does not reach node 70 (the reverse link of peer 99):
+  // 98 acks after the round, so t = 171 counts a failure and sends M again.
+  constexpr std::size_t kMany = 100;
+  const LinkScript lost = [](std::int64_t t, std::size_t s, std::size_t r) { return !(t == 100 && s == 99 && r == 70); };
+  ScriptedNetwork net(every_peer_acks(kMany), kMany);
+  net[70].queue(kCoverage, message(1), Tick(0));
+  net.run_until(170, lost);
+  EXPECT_EQ(net[70].head_acks(kCoverage), 98u);
+  net.step(lost);  // t = 171
+  EXPECT_FALSE(net[70].last_settlement().has_value());
+  EXPECT_EQ(net[70].failed(), 1u);
+  ASSERT_TRUE(net.sent(70).has_value());
+  EXPECT_EQ(net.sent(70)->payload, message(1));
+  // Peer 99 answers in t = 200 this time; the head keeps its 98 acks and gets the 99th.
+  net.run_until(200, lost);
+  EXPECT_EQ(net[70].head_acks(kCoverage), 99u);
+}
+
+TEST(MixedCriticalityMac, ScenarioThousandNodesAcksAccumulateAcrossRetransmissions) {
+  // 1024 nodes (the limit): node 1000's message M. In the first round only peers below 512 get
+  // their ack through, in the second only those from 512 on; after two rounds all 1023 acks are in.
+  constexpr std::size_t kMax = kMaxRadioNodes;
+  const LinkScript halves = [](std::int64_t t, std::size_t s, std::size_t r) {
+    if (r != 1000) return true;
+    return t <= 1001 + 1024 ? s < 512 : s >= 512;
+  };
+  ScriptedNetwork net(every_peer_acks(kMax), kMax);
+  net[1000].queue(kPosition, message(3), Tick(0));
+  net.run_until(1001 + 1024, halves);  // t = 2025: the second send, after the first failed evaluation
+  EXPECT_EQ(net[1000].failed(), 1u);
+  EXPECT_EQ(net[1000].head_acks(kPosition), 512u);
+  net.run_until(1001 + 2048, halves);  // t = 3049: settled
+  ASSERT_TRUE(net[1000].last_settlement().has_value());
+  EXPECT_EQ(net[1000].last_settlement()->outcome, Settlement::Outcome::kConfirmed);
+  EXPECT_EQ(net[1000].last_settlement()->transmissions, 2u);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Laws and statistics over the real medium
 
 struct RandomRun {
@@ -621,7 +697,7 @@ TEST(MixedCriticalitySettings, ValidateNamesTheTomlKeyPath) {
   s = {};
   s.slot_table = SlotTable::one_slot_per_node(9);
   EXPECT_THAT(validation_error(s), HasSubstr("radio.mac.slot_table has 9 rows but there are 10 nodes"));
-  EXPECT_THAT(validation_error(MixedCriticalitySettings{}, 65), HasSubstr("2..64 nodes"));
+  EXPECT_THAT(validation_error(MixedCriticalitySettings{}, 1025), HasSubstr("2..1024 nodes"));
 }
 
 TEST(MixedCriticalityMac, UnknownBufferNameIsAnErrorListingTheKnownOnes) {

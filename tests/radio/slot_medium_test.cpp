@@ -1,5 +1,6 @@
 // Tests of radio/slot_medium: independent keyed draws, collisions, half duplex, clear-channel
-// assessment, and the delivery rate in distribution.
+// assessment, the delivery rate in distribution, unicast acks (the second keyed draw), and floods
+// resolved hop by hop within the tick.
 #include "mcswarm/radio/slot_medium.hpp"
 
 #include <gtest/gtest.h>
@@ -23,6 +24,20 @@ Frame frame_from(std::uint16_t sender, bool cca = false) {
   return Frame{.sender = NodeId(sender), .payload = payload, .clear_channel_assessment = cca};
 }
 
+Frame unicast(std::uint16_t sender, std::uint16_t receiver) {
+  Frame frame = frame_from(sender);
+  frame.addressing = Addressing::kUnicast;
+  frame.receiver = NodeId(receiver);
+  return frame;
+}
+
+Frame flood(std::uint16_t initiator, FloodShape shape) {
+  Frame frame = frame_from(initiator);
+  frame.addressing = Addressing::kFlood;
+  frame.flood = shape;
+  return frame;
+}
+
 std::vector<Vec2> line(std::size_t n, double spacing) {
   std::vector<Vec2> p(n);
   for (std::size_t i = 0; i < n; ++i) p[i] = {spacing * static_cast<double>(i), 0.0};
@@ -41,9 +56,10 @@ TEST(SlotMedium, PerfectLinkReachesEveryoneButTheSender) {
       EXPECT_TRUE(in[r].transmitted);
     } else {
       ASSERT_TRUE(in[r].frame.has_value()) << r;
-      EXPECT_EQ(*in[r].frame, *out[2]);
+      EXPECT_EQ(in[r].frame.get(), &*out[2]);  // the sender's frame itself, not a copy
       EXPECT_FALSE(in[r].transmitted);
     }
+    EXPECT_FALSE(in[r].acked);  // broadcasts are never acknowledged
   }
   EXPECT_EQ(medium.collisions(), 0u);
 }
@@ -52,12 +68,15 @@ TEST(SlotMedium, SilentTickClearsEveryReception) {
   SlotMedium medium(PerfectLink{}, kSeed, 3);
   std::array<std::optional<Frame>, 3> out{};
   std::array<Reception, 3> in{};
-  in[1].frame = frame_from(0);  // left over from an earlier tick
+  const Frame earlier = frame_from(0);
+  in[1].frame = FrameRef(earlier);  // left over from an earlier tick
   in[1].transmitted = true;
+  in[1].acked = true;
   medium.deliver(Tick(5), out, line(3, 0.1), in);
   for (const Reception& r : in) {
     EXPECT_FALSE(r.frame.has_value());
     EXPECT_FALSE(r.transmitted);
+    EXPECT_FALSE(r.acked);
   }
 }
 
@@ -197,6 +216,120 @@ TEST(SlotMedium, SameSeedSameDeliveriesOtherSeedOthers) {
   };
   EXPECT_EQ(pattern(3), pattern(3));
   EXPECT_NE(pattern(3), pattern(4));
+}
+
+TEST(SlotMedium, AUnicastFrameIsOverheardButAckedByItsReceiverOnly) {
+  // Perfect links: node 1 sends to node 3. Everybody decodes it (and could collide with it), the
+  // receiver's ack gets back for sure.
+  SlotMedium medium(PerfectLink{}, kSeed, 4);
+  std::array<std::optional<Frame>, 4> out{};
+  out[1] = unicast(1, 3);
+  std::array<Reception, 4> in{};
+  medium.deliver(Tick(1), out, line(4, 0.3), in);
+  for (std::size_t r : {0u, 2u, 3u}) ASSERT_TRUE(in[r].frame.has_value()) << r;
+  EXPECT_EQ(in[3].frame->receiver, NodeId(3));
+  EXPECT_TRUE(in[1].transmitted);
+  EXPECT_TRUE(in[1].acked);
+  for (std::size_t r : {0u, 2u, 3u}) EXPECT_FALSE(in[r].acked) << r;
+}
+
+TEST(SlotMedium, TheUnicastAckIsASecondKeyedDrawOnTheReverseLink) {
+  // k = 1, 1.5 m apart: PDR 0.95 / (1 + 1^2) = 0.475 both ways. Node 0 sends to node 1 in every
+  // tick: the frame arrives iff u1 = U(kLinkDelivery, t, 0, 1) < 0.475, and then the ack iff
+  // u2 = U(kUnicastAck, t, 0, 1) < 0.475; so about 0.475^2 = 0.2256 of the frames are acked.
+  const PaperLinkModel link = PaperLinkModel::with_k(1.0);
+  SlotMedium medium(link, kSeed, 2);
+  const std::vector<Vec2> positions = line(2, 1.5);
+  const double p = 0.95 / (1.0 + 1.0 * 1.0);
+  EXPECT_DOUBLE_EQ(link.delivery_probability(1.5), p);
+  std::array<std::optional<Frame>, 2> out{unicast(0, 1), std::nullopt};
+  std::array<Reception, 2> in{};
+  int acked = 0;
+  constexpr int kTicks = 20000;
+  for (int t = 1; t <= kTicks; ++t) {
+    medium.deliver(Tick(t), out, positions, in);
+    const auto tick = static_cast<std::uint64_t>(t);
+    const bool arrives = counter_uniform(stream_key(kSeed, StreamKind::kLinkDelivery, tick, 0, 1)) < p;
+    const bool ack_back = counter_uniform(stream_key(kSeed, StreamKind::kUnicastAck, tick, 0, 1)) < p;
+    ASSERT_EQ(in[1].frame.has_value(), arrives) << t;
+    ASSERT_EQ(in[0].acked, arrives && ack_back) << t;
+    acked += in[0].acked ? 1 : 0;
+  }
+  // Standard error of the fraction: sqrt(q (1 - q) / n) = 0.003 for q = 0.2256; allow 4 of them.
+  EXPECT_NEAR(static_cast<double>(acked) / kTicks, p * p, 4 * std::sqrt(p * p * (1 - p * p) / kTicks));
+}
+
+TEST(SlotMedium, AUnicastFrameLostInACollisionIsNotAcked) {
+  // Node 0 sends to node 1 while node 2 broadcasts in the same tick: node 1 hears both, gets none.
+  SlotMedium medium(PerfectLink{}, kSeed, 3);
+  std::array<std::optional<Frame>, 3> out{unicast(0, 1), std::nullopt, frame_from(2)};
+  std::array<Reception, 3> in{};
+  medium.deliver(Tick(1), out, line(3, 0.2), in);
+  EXPECT_FALSE(in[1].frame.has_value());
+  EXPECT_TRUE(in[0].transmitted);
+  EXPECT_FALSE(in[0].acked);
+}
+
+TEST(SlotMedium, AFloodCrossesOneHopPerStepUpToItsRelaySteps) {
+  // A chain 1 m apart, unit disc of 1 m with PDR 1: node k first hears the frame from node k - 1,
+  // which relays it in the step after it decoded it, so node k decodes in step k. Eight steps:
+  // node 9 never gets it.
+  constexpr std::size_t kNodes = 10;
+  SlotMedium medium(UnitDiscLink{.range = 1.0, .pdr = 1.0}, kSeed, kNodes);
+  std::array<std::optional<Frame>, kNodes> out{};
+  out[0] = flood(0, {.transmissions = 3, .relay_steps = 8, .alignment = 0.5});
+  std::array<Reception, kNodes> in{};
+  medium.deliver(Tick(1), out, line(kNodes, 1.0), in);
+  EXPECT_TRUE(in[0].transmitted);
+  EXPECT_FALSE(in[0].frame.has_value());  // the initiator does not receive its own flood
+  for (std::size_t k = 1; k <= 8; ++k) {
+    ASSERT_TRUE(in[k].frame.has_value()) << k;
+    EXPECT_EQ(in[k].frame.get(), &*out[0]);
+    EXPECT_EQ(in[k].flood_step, k);
+  }
+  EXPECT_FALSE(in[9].frame.has_value());
+  EXPECT_EQ(medium.collisions(), 0u);
+}
+
+TEST(SlotMedium, AFloodEndsWhenEveryNodeHasMadeItsTransmissions) {
+  // One transmission per node: after node k relays in step k + 1, nobody transmits again. On the
+  // chain that still carries the frame one hop per step; with relay_steps 3 it stops at node 3.
+  constexpr std::size_t kNodes = 6;
+  SlotMedium medium(UnitDiscLink{.range = 1.0, .pdr = 1.0}, kSeed, kNodes);
+  std::array<std::optional<Frame>, kNodes> out{};
+  out[0] = flood(0, {.transmissions = 1, .relay_steps = 3, .alignment = 1.0});
+  std::array<Reception, kNodes> in{};
+  medium.deliver(Tick(1), out, line(kNodes, 1.0), in);
+  for (std::size_t k = 1; k <= 3; ++k) EXPECT_EQ(in[k].flood_step, k) << k;
+  EXPECT_FALSE(in[4].frame.has_value());
+  EXPECT_FALSE(in[5].frame.has_value());
+}
+
+TEST(SlotMedium, AFloodReceiverHearingConcurrentRelaysDecodesWithTheStatedProbability) {
+  // Initiator 0 at the origin, relays 1 at (1, 0) and 2 at (0, 1), receiver 3 at (1, 1), out of
+  // the initiator's reach (1.41 m > 1.2 m). Unit disc of 1.2 m with PDR 0.8. In step 2 the relays
+  // that decoded in step 1 transmit together; with k of them, receiver 3 decodes in step 2 with
+  // P = c^(k - 1) (1 - 0.2^k): 0.8 for k = 1 and 0.6 * 0.96 = 0.576 for k = 2 (c = 0.6), exactly
+  // when U(kFloodReception, t, initiator 0, step 2 * 4 nodes + receiver 3) < P.
+  constexpr std::size_t kNodes = 4;
+  constexpr double kAlignment = 0.6;
+  SlotMedium medium(UnitDiscLink{.range = 1.2, .pdr = 0.8}, kSeed, kNodes);
+  const std::vector<Vec2> positions{{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}};
+  std::array<std::optional<Frame>, kNodes> out{};
+  out[0] = flood(0, {.transmissions = 2, .relay_steps = 6, .alignment = kAlignment});
+  std::array<Reception, kNodes> in{};
+  std::array<int, 3> seen{};  // ticks with k = 0, 1, 2 relays decoded in step 1
+  for (int t = 1; t <= 4000; ++t) {
+    medium.deliver(Tick(t), out, positions, in);
+    const int k = (in[1].flood_step == 1 ? 1 : 0) + (in[2].flood_step == 1 ? 1 : 0);
+    ++seen[static_cast<std::size_t>(k)];
+    const double p = k == 0 ? 0.0 : k == 1 ? 0.8 : kAlignment * (1.0 - 0.2 * 0.2);
+    const std::uint64_t key = stream_key(kSeed, StreamKind::kFloodReception, static_cast<std::uint64_t>(t), 0, 2 * kNodes + 3);
+    ASSERT_EQ(in[3].flood_step == 2, counter_uniform(key) < p) << t << " k = " << k;
+  }
+  // Both cases happen often (P(k = 2) = 0.64, P(k = 1) = 0.32), so both branches were checked.
+  EXPECT_GT(seen[1], 1000);
+  EXPECT_GT(seen[2], 2000);
 }
 
 }  // namespace

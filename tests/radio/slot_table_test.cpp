@@ -51,9 +51,17 @@ TEST(SlotTable, ParseIgnoresCommasAndSpaces) {
   const std::vector<std::string> rows{"1,0,0 0", "0100", "0011"};
   const SlotTable table = SlotTable::parse(rows, "radio.mac.slot_table");
   EXPECT_EQ(table.length, 4u);
-  EXPECT_EQ(table.own_slots[0].to_ulong(), 0b0001u);
-  EXPECT_EQ(table.own_slots[1].to_ulong(), 0b0010u);
-  EXPECT_EQ(table.own_slots[2].to_ulong(), 0b1100u);  // several own slots are allowed
+  const auto slots = [&](std::size_t row) {
+    std::vector<std::size_t> owned;
+    for (std::size_t slot = 0; slot < table.own_slots[row].size(); ++slot) {
+      if (table.own_slots[row].test(slot)) owned.push_back(slot);
+    }
+    return owned;
+  };
+  for (std::size_t row = 0; row < 3; ++row) EXPECT_EQ(table.own_slots[row].size(), 4u);
+  EXPECT_EQ(slots(0), std::vector<std::size_t>{0});
+  EXPECT_EQ(slots(1), std::vector<std::size_t>{1});
+  EXPECT_EQ(slots(2), (std::vector<std::size_t>{2, 3}));  // several own slots are allowed
   EXPECT_NO_THROW(table.validate(3, "radio.mac.slot_table"));
 }
 
@@ -69,7 +77,7 @@ std::string parse_error(const std::vector<std::string>& rows) {
 TEST(SlotTable, ParseErrorsNameTheRow) {
   EXPECT_THAT(parse_error({"10", "0x"}), HasSubstr("radio.mac.slot_table[1]: unexpected character 'x'"));
   EXPECT_THAT(parse_error({"100", "01"}), HasSubstr("radio.mac.slot_table[1]: has 2 slots but row 0 has 3"));
-  EXPECT_THAT(parse_error({std::string(65, '0')}), HasSubstr("more than 64 slots"));
+  EXPECT_THAT(parse_error({std::string(1025, '0')}), HasSubstr("more than 1024 slots"));
 }
 
 TEST(SlotTable, ValidateChecksLengthAndRowCount) {
@@ -81,11 +89,11 @@ TEST(SlotTable, ValidateChecksLengthAndRowCount) {
     }
     return std::string("no error");
   };
-  EXPECT_THAT(error(SlotTable{}, 1), HasSubstr("must have 1..64 slots"));
+  EXPECT_THAT(error(SlotTable{}, 1), HasSubstr("must have 1..1024 slots"));
   EXPECT_THAT(error(SlotTable::one_slot_per_node(3), 4), HasSubstr("has 3 rows but there are 4 nodes"));
-  SlotTable beyond = SlotTable::one_slot_per_node(3);
-  beyond.own_slots[2].set(5);
-  EXPECT_THAT(error(beyond, 3), HasSubstr("radio.mac.slot_table[2] owns a slot beyond the table length 3"));
+  SlotTable longer_row = SlotTable::one_slot_per_node(3);
+  longer_row.own_slots[2] = SlotBits(6);
+  EXPECT_THAT(error(longer_row, 3), HasSubstr("radio.mac.slot_table[2] has 6 slots but the table has 3"));
 }
 
 }  // namespace

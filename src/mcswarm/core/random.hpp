@@ -25,6 +25,10 @@ enum class StreamKind : std::uint64_t {
   kMacProtocol = 2,   ///< MAC protocols that randomise (backoff); index = node
   kController = 3,    ///< application controllers that randomise; index = node
   kNodePlacement = 4, ///< static node layouts for protocol-only experiments
+  kShadowing = 5,     ///< log-normal shadowing knots: (link pair, knot index)
+  kGilbertElliott = 6,  ///< bursty links: (link pair, sojourn index)
+  kUnicastAck = 7,    ///< medium: the MAC-level ack of a unicast frame, one draw per (tick, sender, receiver)
+  kFloodReception = 8,  ///< medium: flood relays, one draw per (tick, initiator, step and receiver)
 };
 
 /// SplitMix64's output function: a bijective mix of 64 bits.

@@ -126,8 +126,8 @@ std::vector<Vec2> read_positions_csv(const std::filesystem::path& file) {
 }
 
 void RadioExperimentConfig::validate() const {
-  if (positions.size() < 2 || positions.size() > kMaxMixedCriticalityNodes) {
-    fail("a radio experiment needs 2..{} nodes, not {}", kMaxMixedCriticalityNodes, positions.size());
+  if (positions.size() < 2 || positions.size() > kMaxRadioNodes) {
+    fail("a radio experiment needs 2..{} nodes, not {}", kMaxRadioNodes, positions.size());
   }
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if (!std::isfinite(positions[i].x) || !std::isfinite(positions[i].y)) fail("node {}: position is not finite", i);

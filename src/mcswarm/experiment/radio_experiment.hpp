@@ -58,7 +58,7 @@ struct TrafficBuffer {
 TrafficBuffer parse_traffic_buffer(std::string_view spec, std::size_t nodes);
 
 struct RadioExperimentConfig {
-  std::vector<Vec2> positions;                     ///< metres, one per node (2..64 nodes, at least two body radii apart)
+  std::vector<Vec2> positions;                     ///< metres, one per node (2..kMaxRadioNodes nodes, at least two body radii apart)
   LinkModel link;                                  ///< propagation model
   MacSettings mac = MixedCriticalitySettings{};    ///< protocol and buffers, the same for every node
   std::vector<Ticks> periods{Ticks(100), Ticks(100)};  ///< per MAC buffer: every node queues one message per period

@@ -28,14 +28,11 @@ std::vector<BufferSettings> paper_buffers() {
 }
 
 void MixedCriticalitySettings::validate(std::size_t node_count, std::string_view key_path) const {
-  if (node_count < 2 || node_count > kMaxMixedCriticalityNodes) {
-    fail("{}: the mixed-criticality MAC needs 2..{} nodes, not {}", key_path, kMaxMixedCriticalityNodes, node_count);
+  if (node_count < 2 || node_count > kMaxRadioNodes) {
+    fail("{}: the mixed-criticality MAC needs 2..{} nodes, not {}", key_path, kMaxRadioNodes, node_count);
   }
-  if (slot_table.empty()) {
-    if (node_count > kMaxSlots) fail("{}.slot_table: one slot per node allows at most {} nodes", key_path, kMaxSlots);
-  } else {
-    slot_table.validate(node_count, fmt::format("{}.slot_table", key_path));
-  }
+  // An empty table is one slot per node, which fits any node count allowed above.
+  if (!slot_table.empty()) slot_table.validate(node_count, fmt::format("{}.slot_table", key_path));
   if (buffers.empty()) fail("{}.buffers must list at least one buffer", key_path);
   if (buffers.size() > 255) fail("{}.buffers: at most 255 buffers, not {}", key_path, buffers.size());
   std::set<std::string_view> names;
@@ -69,17 +66,23 @@ SlotTable validated_slot_table(const MixedCriticalitySettings& settings, NodeId 
 }  // namespace
 
 MixedCriticalityMac::MixedCriticalityMac(NodeId self, std::size_t node_count, const MixedCriticalitySettings& settings)
-    : MixedCriticalityMac(self, settings, validated_slot_table(settings, self, node_count)) {}
+    : MixedCriticalityMac(self, node_count, settings, validated_slot_table(settings, self, node_count)) {}
 
-MixedCriticalityMac::MixedCriticalityMac(NodeId self, const MixedCriticalitySettings& settings, const SlotTable& table)
+MixedCriticalityMac::MixedCriticalityMac(NodeId self, std::size_t node_count, const MixedCriticalitySettings& settings,
+                                         const SlotTable& table)
     : self_(self),
       clock_(table.length),
       own_slots_(table.slots_of(self)),
       threshold_a_(settings.threshold_a),
       threshold_b_(settings.threshold_b),
-      expiry_(settings.expiry) {
+      expiry_(settings.expiry),
+      pending_acks_(table.length) {
   buffers_.reserve(settings.buffers.size());
-  for (const BufferSettings& b : settings.buffers) buffers_.emplace_back().settings = b;
+  for (const BufferSettings& b : settings.buffers) {
+    Buffer& buffer = buffers_.emplace_back();
+    buffer.settings = b;
+    buffer.acked_by = BitField(node_count);
+  }
 }
 
 const MixedCriticalityMac::Buffer& MixedCriticalityMac::get(BufferId buffer) const {
@@ -126,16 +129,21 @@ std::optional<Frame> MixedCriticalityMac::act(Tick t) {
   // Every node forgets slot s at the start of every slot-s tick, own slot or not, so a bit always
   // refers to the most recent tick of its slot.
   pending_acks_.reset(slot);
-  std::optional<Frame> frame;
-  if (own_slots_[slot]) {
-    settle_last_transmission(t);
-    frame = select_frame(t);
+  if (!own_slots_.test(slot)) {
+    count_tick_in_hi(t);
+    return std::nullopt;  // not via a local std::optional<Frame>: g++ zeroes all 200 bytes of one
   }
+  settle_last_transmission(t);
+  std::optional<Frame> frame(select_frame(t));
+  count_tick_in_hi(t);
+  return frame;
+}
+
+void MixedCriticalityMac::count_tick_in_hi(Tick t) {
   if (mode_ == Criticality::kHi) {
     last_hi_tick_ = t;
     ++counters_.ticks_in_hi;
   }
-  return frame;
 }
 
 void MixedCriticalityMac::settle_last_transmission(Tick t) {
@@ -178,7 +186,7 @@ void MixedCriticalityMac::remove_head(Buffer& buffer, BufferId id, Settlement::O
     ++counters_.messages_expired;
   }
   buffer.queue.pop_front();
-  buffer.acked_by.reset();
+  buffer.acked_by.clear();
   buffer.head_transmissions = 0;
 }
 
@@ -190,7 +198,7 @@ void MixedCriticalityMac::switch_to_hi() {
     buffer.counters.flushed += buffer.queue.size();
     counters_.messages_flushed += buffer.queue.size();
     buffer.queue.clear();
-    buffer.acked_by.reset();
+    buffer.acked_by.clear();
     buffer.head_transmissions = 0;
   }
 }
@@ -227,7 +235,7 @@ std::optional<ReceivedMessage> MixedCriticalityMac::receive(Tick t, const Recept
   MCSWARM_ASSERT(frame.sender != self_, "the medium never hands a node its own frame");
   // Any own slot's bit acknowledges the last payload sent (section 2.4); see the header for an ack
   // that arrives while nothing is outstanding.
-  if ((frame.acks & own_slots_).any() && tx_buffer_) get(*tx_buffer_).acked_by.set(frame.sender.index());
+  if (tx_buffer_ && frame.acks.intersects(own_slots_)) get(*tx_buffer_).acked_by.set(frame.sender.index());
   if (frame.is_noop()) return std::nullopt;
   pending_acks_.set(clock_.slot(t));
   return ReceivedMessage{.sender = frame.sender, .buffer = frame.buffer, .queue_tick = frame.queue_tick,

@@ -42,7 +42,6 @@
 // has reached its high-water mark (see RingQueue).
 #pragma once
 
-#include <bitset>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -52,6 +51,7 @@
 
 #include "mcswarm/core/ids.hpp"
 #include "mcswarm/core/tick.hpp"
+#include "mcswarm/radio/bit_field.hpp"
 #include "mcswarm/radio/criticality.hpp"
 #include "mcswarm/radio/frame.hpp"
 #include "mcswarm/radio/mac_counters.hpp"
@@ -94,12 +94,10 @@ struct MixedCriticalitySettings {
   ExpiryPolicy expiry = ExpiryPolicy::kHiOnly;        ///< when TTLs are enforced
 
   /// Throws Error naming the key, e.g. "radio.mac.buffers[1].target_acks must be >= 1". Needs the
-  /// node count to check the slot table and that target_acks does not exceed the number of peers.
+  /// node count (2..kMaxRadioNodes) to check the slot table and that target_acks does not exceed
+  /// the number of peers.
   void validate(std::size_t node_count, std::string_view key_path = "radio.mac") const;
 };
-
-/// At most this many nodes share a medium with this MAC (ack sets are 64-bit sets of node ids).
-inline constexpr std::size_t kMaxMixedCriticalityNodes = 64;
 
 class MixedCriticalityMac {
  public:
@@ -151,17 +149,19 @@ class MixedCriticalityMac {
   struct Buffer {
     BufferSettings settings;
     RingQueue<QueuedMessage> queue{64};
-    std::bitset<kMaxMixedCriticalityNodes> acked_by{};  // peers that acked the current head
-    std::uint32_t head_transmissions = 0;               // sends of the current head so far
+    BitField acked_by;                     // peers that acked the current head, one bit per node
+    std::uint32_t head_transmissions = 0;  // sends of the current head so far
     BufferCounters counters{};
   };
 
-  MixedCriticalityMac(NodeId self, const MixedCriticalitySettings& settings, const SlotTable& table);
+  MixedCriticalityMac(NodeId self, std::size_t node_count, const MixedCriticalitySettings& settings,
+                      const SlotTable& table);
   [[nodiscard]] const Buffer& get(BufferId buffer) const;
   [[nodiscard]] Buffer& get(BufferId buffer);
   void settle_last_transmission(Tick t);
   void remove_head(Buffer& buffer, BufferId id, Settlement::Outcome outcome, Tick t);
   void switch_to_hi();
+  void count_tick_in_hi(Tick t);
   [[nodiscard]] Frame select_frame(Tick t);
 
   NodeId self_;

@@ -7,12 +7,11 @@
 // t = i + 1, i + 1 + N, ...; `one_slot_per_node` builds it.
 //
 // Any table is allowed (section 2.4): a node may own several slots, a slot may have several owners
-// (their frames then collide at every receiver) or none. Slot sets are fixed bitsets of
-// `kMaxSlots` = 64 bits, so a table has at most 64 slots; that keeps frames, which carry one
-// delayed-ack bit per slot, plain values.
+// (their frames then collide at every receiver) or none. Slot sets are BitFields (bit_field.hpp) of
+// the table's length, up to `kMaxSlots` = 1024 slots; that keeps frames, which carry one delayed-ack
+// bit per slot, plain values at any swarm size up to 1024.
 #pragma once
 
-#include <bitset>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -22,13 +21,15 @@
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/ids.hpp"
 #include "mcswarm/core/tick.hpp"
+#include "mcswarm/radio/bit_field.hpp"
 
 namespace mcswarm {
 
-inline constexpr std::size_t kMaxSlots = 64;
+inline constexpr std::size_t kMaxSlots = BitField::kCapacity;
 
-/// One bit per slot of a table (bit j = slot j). Used for own slots and for delayed-ack bits.
-using SlotBits = std::bitset<kMaxSlots>;
+/// One bit per slot of a table (bit j = slot j), sized to the table's length. Used for own slots
+/// and for delayed-ack bits.
+using SlotBits = BitField;
 
 /// The slot of a table of `length` slots that tick `t` (t >= 1) falls in: (t - 1) mod length.
 inline std::size_t slot_of(Tick t, std::size_t length) {
@@ -62,8 +63,8 @@ class SlotClock {
 };
 
 struct SlotTable {
-  std::size_t length = 0;           ///< slots per table round, 1..64 (0 only in an unset table)
-  std::vector<SlotBits> own_slots;  ///< per node (index = NodeId), the slots it may send in
+  std::size_t length = 0;           ///< slots per table round, 1..kMaxSlots (0 only in an unset table)
+  std::vector<SlotBits> own_slots;  ///< per node (index = NodeId), the slots it may send in; each of size `length`
 
   /// The dfrontier table: `nodes` slots, node i owns slot i alone.
   static SlotTable one_slot_per_node(std::size_t nodes);
@@ -77,8 +78,8 @@ struct SlotTable {
   [[nodiscard]] std::size_t node_count() const { return own_slots.size(); }
   [[nodiscard]] const SlotBits& slots_of(NodeId node) const { return own_slots[node.index()]; }
 
-  /// Throws Error naming `key_path` unless the table has 1..64 slots, one row per node
-  /// (`node_count` rows) and no bit beyond the table length. A node without slots is allowed
+  /// Throws Error naming `key_path` unless the table has 1..kMaxSlots slots, one row per node
+  /// (`node_count` rows) and every row as long as the table. A node without slots is allowed
   /// (it never sends), as in the reference.
   void validate(std::size_t node_count, std::string_view key_path) const;
 };

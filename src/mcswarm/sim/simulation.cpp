@@ -88,6 +88,7 @@ SimulationState::SimulationState(const SimulationState& other)
       metrics(other.metrics),
       series(other.series) {
   series.reserve(other.series.capacity());
+  refer_receptions_to(received, outgoing);  // the copied receptions referred to the other state's frames
 }
 
 namespace {
