@@ -113,6 +113,7 @@ StaticScene::StaticScene(const Arena& arena) {
     fail("arena has {} walls and obstacles; at most {} are supported", count, kMaxShapes);
   shapes_.reserve(count);
   for (const Box& wall : arena.walls) shapes_.push_back(StaticShape::from(wall));
+  wall_count_ = arena.walls.size();
   for (const Obstacle& obstacle : arena.obstacles)
     shapes_.push_back(std::visit([](const auto& o) { return StaticShape::from(o); }, obstacle));
   bounds_.reserve(count);
@@ -172,6 +173,55 @@ StaticScene::StaticScene(const Arena& arena) {
       }
     }
   }
+}
+
+namespace {
+
+/// Whether the closed segment from `from` to `to` meets the closed shape.
+bool segment_meets(const StaticShape& shape, Vec2 from, Vec2 to) {
+  if (shape.kind == ShapeKind::kCircle) {
+    // The segment's point nearest to the centre: from + s (to - from) with s clamped to [0, 1].
+    const Vec2 along = to - from;
+    const double length_squared = squared_norm(along);
+    const double s = length_squared > 0.0 ? std::clamp(dot(shape.centre - from, along) / length_squared, 0.0, 1.0) : 0.0;
+    return squared_norm(from + along * s - shape.centre) <= shape.radius * shape.radius;
+  }
+  // Slab clipping in the box's frame: the part of the segment (parameter in [0, 1]) inside both slabs.
+  const Vec2 p = to_box_frame(shape, from - shape.centre);
+  const Vec2 u = to_box_frame(shape, to - from);
+  double enter = 0.0;
+  double leave = 1.0;
+  const double ps[2] = {p.x, p.y};
+  const double us[2] = {u.x, u.y};
+  const double hs[2] = {shape.half_size.x, shape.half_size.y};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (us[axis] == 0.0) {
+      if (std::fabs(ps[axis]) > hs[axis]) return false;  // parallel to the slab and outside it
+      continue;
+    }
+    double t1 = (-hs[axis] - ps[axis]) / us[axis];
+    double t2 = (hs[axis] - ps[axis]) / us[axis];
+    if (t1 > t2) std::swap(t1, t2);
+    enter = std::max(enter, t1);
+    leave = std::min(leave, t2);
+  }
+  return enter <= leave;
+}
+
+}  // namespace
+
+SegmentCrossings StaticScene::segment_crossings(Vec2 from, Vec2 to) const {
+  const Bounds segment{{std::min(from.x, to.x), std::min(from.y, to.y)}, {std::max(from.x, to.x), std::max(from.y, to.y)}};
+  SegmentCrossings crossings;
+  for (std::size_t i = 0; i < shapes_.size(); ++i) {
+    if (apart(i, segment) || !segment_meets(shapes_[i], from, to)) continue;
+    if (i < wall_count_) {
+      ++crossings.walls;
+    } else {
+      ++crossings.obstacles;
+    }
+  }
+  return crossings;
 }
 
 std::ptrdiff_t StaticScene::bin_index(double coordinate, double origin, std::ptrdiff_t count) {

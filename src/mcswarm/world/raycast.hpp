@@ -203,6 +203,13 @@ class SmallIndexSet {
   std::uint64_t bits_ = 0;
 };
 
+/// How many walls and obstacles a straight segment meets (see StaticScene::segment_crossings).
+struct SegmentCrossings {
+  std::uint32_t walls = 0;
+  std::uint32_t obstacles = 0;
+  friend constexpr bool operator==(SegmentCrossings, SegmentCrossings) = default;
+};
+
 /// The first static shape a ray enters.
 struct RayHit {
   double distance = 0.0;  ///< m along the ray
@@ -228,6 +235,13 @@ class StaticScene {
 
   /// Walls first (in the arena's order), then obstacles (in generation order).
   [[nodiscard]] std::span<const StaticShape> shapes() const { return shapes_; }
+  /// The number of walls: shapes()[0, wall_count()) are the walls, the rest the obstacles.
+  [[nodiscard]] std::size_t wall_count() const { return wall_count_; }
+
+  /// The walls and the obstacles that the closed segment from `from` to `to` meets (passes through
+  /// or touches), each counted once: what lies on the straight line between two robots, for a radio
+  /// link's obstacle attenuation. Exact; every shape is tested (after a bounding-rectangle check).
+  [[nodiscard]] SegmentCrossings segment_crossings(Vec2 from, Vec2 to) const;
 
   /// The shapes whose surface comes within `radius` of `point` (exact, not a bounding test).
   /// Inline, so that the usual answer (nothing, from the clearance) costs the caller no call.
@@ -318,6 +332,7 @@ class StaticScene {
   [[nodiscard]] SmallIndexSet binned(Vec2 lo, Vec2 hi) const;
 
   std::vector<StaticShape> shapes_;
+  std::size_t wall_count_ = 0;  ///< shapes_[0, wall_count_) are walls
   std::vector<Bounds> bounds_;  ///< per shape: its bounding rectangle
   Vec2 grid_origin_;          ///< lower-left corner of bin (0, 0), m
   std::ptrdiff_t columns_ = 0;///< bins along x
