@@ -1,20 +1,29 @@
-// Benchmarks of the radio: one tick of act + deliver + receive for 10 nodes, and radio-only runs
-// of 120000 ticks (a whole 1200 s experiment's worth of radio work).
+// Benchmarks of the radio: one tick of act + deliver + receive for 10 nodes, radio-only runs of
+// 120000 ticks (a whole 1200 s experiment's worth of radio work), and the cost of one delivery
+// draw with each link model.
 //
 // The setting is the paper's: 10 nodes (here on a line 0.5 m apart, so that HI, retransmissions
 // and expiry all happen), the paper's link model at k = 1/4, the mixed-criticality MAC with the
 // paper's buffers, and one message per node per second into each buffer. BM_RadioTick is the
 // figure to hold against the whole-run budget (0.1 s per 120000 ticks = 0.83 us per tick for
 // everything); BM_MediumDeliverAllSending is the worst case of the medium (every node sends).
+//
+// BM_DeliveryDraw/<model>: ten nodes at fixed random places in the paper's arena of seed 1 (its
+// walls and obstacles are the obstacle model's scene) all send in every tick, the tick advancing,
+// so one iteration is 10 senders x 9 receivers = 90 delivery draws: the link channel's PDR for each
+// and the keyed draw. Items are draws, so 1 / items_per_second is a model's cost per draw.
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <optional>
 #include <vector>
 
+#include "mcswarm/core/random.hpp"
 #include "mcswarm/experiment/radio_experiment.hpp"
 #include "mcswarm/radio/mac_protocol.hpp"
 #include "mcswarm/radio/slot_medium.hpp"
+#include "mcswarm/world/arena_generator.hpp"
+#include "mcswarm/world/raycast.hpp"
 
 namespace mcswarm {
 namespace {
@@ -99,6 +108,32 @@ void BM_MediumDeliverAllSending(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MediumDeliverAllSending);
+
+void BM_DeliveryDraw(benchmark::State& state, const LinkModel& link) {
+  const StaticScene scene(generate_arena(1));
+  SlotMedium medium(link, LinkEnvironment{.seed = 1, .node_count = kNodes, .scene = &scene});
+  RandomStream random(stream_key(1, StreamKind::kNodePlacement, 99));
+  std::vector<Vec2> positions;
+  for (std::size_t i = 0; i < kNodes; ++i) positions.push_back({random.uniform(-2.8, 2.8), random.uniform(-2.8, 2.8)});
+  std::array<std::optional<Frame>, kNodes> outgoing{};
+  for (std::size_t i = 0; i < kNodes; ++i) outgoing[i] = Frame{.sender = NodeId(static_cast<std::uint16_t>(i)), .payload = message(1)};
+  std::array<Reception, kNodes> received{};
+  Tick t{0};
+  for (auto _ : state) {
+    medium.deliver(++t, outgoing, positions, received);
+    benchmark::DoNotOptimize(received);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kNodes * (kNodes - 1)));
+}
+BENCHMARK_CAPTURE(BM_DeliveryDraw, paper, LinkModel(PaperLinkModel::with_k(0.25)));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, perfect, LinkModel(PerfectLink{}));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, unit_disc, LinkModel(UnitDiscLink{.range = 4.0, .pdr = 0.9}));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, log_distance, LinkModel(LogDistanceLink{}));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, log_distance_no_shadowing, LinkModel(LogDistanceLink{.shadowing_sigma_db = 0.0}));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, obstacle, LinkModel(ObstacleLink{}));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, gilbert_elliott, LinkModel(GilbertElliottLink{}));
+BENCHMARK_CAPTURE(BM_DeliveryDraw, trace,
+                  LinkModel(MeasuredTraceLink{.source = "", .points = {{0.5, 0.95}, {2, 0.9}, {4, 0.6}, {6, 0.3}, {8.5, 0.1}}}));
 
 }  // namespace
 }  // namespace mcswarm

@@ -48,6 +48,15 @@ TEST(OqpskCurve, LimitsAtLowAndHighSnr) {
   }
 }
 
+TEST(OqpskCurve, FromTheCertainSnrUpTheFormulaGivesExactlyOne) {
+  // oqpsk_packet_delivery answers 1 there without evaluating the formula; the formula agrees.
+  for (double snr = kOqpskCertainSnrDb; snr <= 40.0; snr += 0.001) {
+    ASSERT_EQ(std::pow(1.0 - oqpsk_bit_error_rate(std::pow(10.0, snr / 10.0)), 8.0 * 127), 1.0) << snr;
+    ASSERT_EQ(oqpsk_packet_delivery(snr, 127), 1.0) << snr;
+  }
+  EXPECT_LT(oqpsk_packet_delivery(kOqpskCertainSnrDb - 2.0, 127), 1.0);
+}
+
 TEST(OqpskCurve, LawPdrRisesWithSnrAndStaysInTheUnitInterval) {
   double previous = 0.0;
   for (double snr = -20.0; snr <= 15.0; snr += 0.01) {

@@ -26,6 +26,9 @@ double oqpsk_bit_error_rate(double snr) {
 }
 
 double oqpsk_packet_delivery(double snr_db, std::uint32_t bytes) {
+  // From 6.5 dB up the BER is below 4 exp(-44.7) = 1.6e-19, so 1 - BER rounds to 1 and so does the
+  // PDR: answer without the 15 exponentials (a test checks the formula gives exactly 1 there).
+  if (snr_db >= kOqpskCertainSnrDb) return 1.0;
   const double ber = oqpsk_bit_error_rate(std::pow(10.0, snr_db / 10.0));
   return std::pow(1.0 - ber, 8.0 * static_cast<double>(bytes));
 }

@@ -47,6 +47,8 @@ namespace mcswarm {
 [[nodiscard]] double oqpsk_bit_error_rate(double snr);
 /// The probability that `bytes` bytes arrive without a bit error at `snr_db`: (1 - BER)^(8 bytes).
 [[nodiscard]] double oqpsk_packet_delivery(double snr_db, std::uint32_t bytes);
+/// From this SNR (dB) up, 1 - BER rounds to 1 in double precision: the PDR is exactly 1.
+inline constexpr double kOqpskCertainSnrDb = 6.5;
 
 struct LogDistanceLink {
   static constexpr std::string_view kName = "log-distance";
