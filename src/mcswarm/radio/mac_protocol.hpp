@@ -30,13 +30,17 @@
 #include <utility>
 #include <variant>
 
+#include "mcswarm/radio/airtight_mac.hpp"
+#include "mcswarm/radio/flooding_mac.hpp"
 #include "mcswarm/radio/mixed_criticality_mac.hpp"
 #include "mcswarm/radio/naive_broadcast_mac.hpp"
 
 namespace mcswarm {
 
-/// The settings of the protocol to run; the alternative chosen selects the protocol.
-using MacSettings = std::variant<MixedCriticalitySettings, NaiveBroadcastSettings>;
+/// The settings of the protocol to run; the alternative chosen selects the protocol: the paper's
+/// (mixed_criticality_mac.hpp), naive broadcast, AirTight's unicast variant (airtight_mac.hpp) and
+/// Glossy/LWB-style flooding (flooding_mac.hpp).
+using MacSettings = std::variant<MixedCriticalitySettings, NaiveBroadcastSettings, AirTightSettings, FloodingSettings>;
 
 namespace detail {
 template <class>
@@ -47,7 +51,7 @@ struct ProtocolsOf<std::variant<Settings...>> {
 };
 }  // namespace detail
 
-/// The protocol name ("mixed-criticality", "naive-broadcast") that `settings` selects.
+/// The protocol name ("mixed-criticality", "naive-broadcast", "airtight", "flooding") that `settings` selects.
 std::string_view mac_name(const MacSettings& settings);
 /// Throws Error naming the offending key under `key_path`.
 void validate(const MacSettings& settings, std::size_t node_count, std::string_view key_path = "radio.mac");
