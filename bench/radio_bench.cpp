@@ -37,25 +37,32 @@ Payload message(std::uint8_t id) {
   return p;
 }
 
-/// Ten nodes, their MACs and the medium, advanced one tick at a time in the simulation's order.
+/// Nodes, their MACs and the medium, advanced one tick at a time in the simulation's order.
 struct RadioOnly {
+  std::size_t nodes;
   std::vector<MacProtocol> macs;
-  SlotMedium medium{PaperLinkModel::with_k(0.25), 1, kNodes};
-  std::vector<Vec2> positions = line_layout(kNodes, 0.5);
-  std::array<std::optional<Frame>, kNodes> outgoing{};
-  std::array<Reception, kNodes> received{};
+  SlotMedium medium;
+  std::vector<Vec2> positions;
+  std::vector<std::optional<Frame>> outgoing;
+  std::vector<Reception> received;
   Tick now{0};
   std::uint64_t delivered = 0;
 
-  RadioOnly() {
-    for (std::size_t i = 0; i < kNodes; ++i) macs.emplace_back(NodeId(static_cast<std::uint16_t>(i)), kNodes, MixedCriticalitySettings{});
+  explicit RadioOnly(const MacSettings& mac = MixedCriticalitySettings{}, std::size_t node_count = kNodes,
+                     const LinkModel& link = PaperLinkModel::with_k(0.25))
+      : nodes(node_count),
+        medium(link, 1, node_count),
+        positions(line_layout(node_count, 0.5)),
+        outgoing(node_count),
+        received(node_count) {
+    for (std::size_t i = 0; i < nodes; ++i) macs.emplace_back(NodeId(static_cast<std::uint16_t>(i)), nodes, mac);
   }
 
   void tick() {
     ++now;
-    for (std::size_t i = 0; i < kNodes; ++i) outgoing[i] = macs[i].act(now);
+    for (std::size_t i = 0; i < nodes; ++i) outgoing[i] = macs[i].act(now);
     medium.deliver(now, outgoing, positions, received);
-    for (std::size_t i = 0; i < kNodes; ++i) {
+    for (std::size_t i = 0; i < nodes; ++i) {
       if (macs[i].receive(now, received[i])) ++delivered;
       // One message per second into each buffer, nodes staggered by 10 ticks.
       if ((now.count() + static_cast<std::int64_t>(10 * i)) % 100 == 0) {
@@ -76,6 +83,37 @@ void BM_RadioTick(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RadioTick);
+
+// The same tick with the other protocols (naive broadcast's and flooding's queues grow at this
+// rate, as they do under the explorer; AirTight with its explorer buffers rate-limits them).
+void BM_RadioTickWith(benchmark::State& state, const MacSettings& mac) {
+  RadioOnly radio(mac);
+  for (int i = 0; i < 10000; ++i) radio.tick();
+  for (auto _ : state) {
+    radio.tick();
+    benchmark::DoNotOptimize(radio.delivered);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_RadioTickWith, naive_broadcast, MacSettings{NaiveBroadcastSettings{}});
+BENCHMARK_CAPTURE(BM_RadioTickWith, airtight, MacSettings{AirTightSettings{}});
+BENCHMARK_CAPTURE(BM_RadioTickWith, flooding, MacSettings{FloodingSettings{}});
+
+// The mixed-criticality tick for 10 to 1000 nodes (acks from every peer, perfect links, 0.5 m
+// apart on a line): items are node-ticks, so items_per_second compares the cost per node.
+void BM_RadioTickNodes(benchmark::State& state) {
+  const auto nodes = static_cast<std::size_t>(state.range(0));
+  MixedCriticalitySettings mac;
+  for (BufferSettings& b : mac.buffers) b.target_acks = static_cast<std::uint32_t>(nodes - 1);
+  RadioOnly radio(mac, nodes, PerfectLink{});
+  for (std::size_t i = 0; i < 2 * nodes; ++i) radio.tick();
+  for (auto _ : state) {
+    radio.tick();
+    benchmark::DoNotOptimize(radio.delivered);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RadioTickNodes)->Arg(10)->Arg(100)->Arg(1000);
 
 void BM_RadioOnlyRun120000Ticks(benchmark::State& state) {
   for (auto _ : state) {

@@ -1,5 +1,5 @@
-// Tests of radio/bit_field: every operation at sizes below, at and beyond one 64-bit word, copies
-// that carry the words in use, and equality.
+// Tests of radio/bit_field: every operation at sizes below, at and beyond one 64-bit word (the
+// one-word fast paths and the first bit past them), copies that carry the words in use, and equality.
 #include "mcswarm/radio/bit_field.hpp"
 
 #include <gtest/gtest.h>
@@ -40,6 +40,39 @@ TEST(BitField, SetTestResetAndCountAcrossWordBoundaries) {
   bits.clear();
   EXPECT_TRUE(bits.none());
   EXPECT_EQ(bits.size(), 1024u);
+}
+
+TEST(BitField, OneWordFieldsAndTheFirstBitOfTheSecondWord) {
+  // Up to 64 bits every operation reads the first word only; from 65 bits the others too.
+  for (std::size_t size : {1u, 63u, 64u}) {
+    BitField bits(size);
+    bits.set(size - 1);
+    EXPECT_TRUE(bits.any()) << size;
+    EXPECT_EQ(bits.count(), 1u) << size;
+    bits.clear();
+    EXPECT_TRUE(bits.none()) << size;
+  }
+  BitField second_word_only(65);
+  second_word_only.set(64);
+  EXPECT_TRUE(second_word_only.any());
+  EXPECT_EQ(second_word_only.count(), 1u);
+  BitField second_word_too(65);
+  second_word_too.set(64);
+  EXPECT_TRUE(second_word_only.intersects(second_word_too));
+  second_word_only.clear();
+  EXPECT_TRUE(second_word_only.none());
+  EXPECT_FALSE(second_word_only.intersects(second_word_too));
+
+  // A one-word field against a longer one: only the common first word counts, either way round.
+  BitField one_word(64);
+  BitField long_field(200);
+  one_word.set(0);
+  long_field.set(150);
+  EXPECT_FALSE(one_word.intersects(long_field));
+  EXPECT_FALSE(long_field.intersects(one_word));
+  long_field.set(0);
+  EXPECT_TRUE(one_word.intersects(long_field));
+  EXPECT_TRUE(long_field.intersects(one_word));
 }
 
 TEST(BitField, IntersectsLooksAtEveryWordInUse) {

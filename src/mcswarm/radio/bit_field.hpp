@@ -53,11 +53,16 @@ class BitField {
     MCSWARM_ASSERT(i < size_, "bit index out of range");
     words_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
   }
+  // Each operation below has a fast path for up to 64 bits (the first word, always initialised),
+  // so that ten nodes cost what the std::bitset<64> cost.
+
   /// Every bit to 0 (the size stays).
   constexpr void clear() {
-    for (std::size_t w = 0; w < words_in_use(); ++w) words_[w] = 0;
+    words_[0] = 0;
+    for (std::size_t w = 1; w < words_in_use(); ++w) words_[w] = 0;
   }
   [[nodiscard]] constexpr bool any() const {
+    if (size_ <= 64) return words_[0] != 0;
     for (std::size_t w = 0; w < words_in_use(); ++w) {
       if (words_[w] != 0) return true;
     }
@@ -66,12 +71,15 @@ class BitField {
   [[nodiscard]] constexpr bool none() const { return !any(); }
   /// The number of bits set.
   [[nodiscard]] constexpr std::size_t count() const {
+    if (size_ <= 64) return static_cast<std::size_t>(std::popcount(words_[0]));
     std::size_t total = 0;
     for (std::size_t w = 0; w < words_in_use(); ++w) total += static_cast<std::size_t>(std::popcount(words_[w]));
     return total;
   }
   /// Whether a bit is set in both (over the shorter of the two).
   [[nodiscard]] constexpr bool intersects(const BitField& other) const {
+    // Bits beyond a field's size are 0, so with either field within one word only word 0 counts.
+    if (size_ <= 64 || other.size_ <= 64) return (words_[0] & other.words_[0]) != 0;
     const std::size_t words = words_in_use() < other.words_in_use() ? words_in_use() : other.words_in_use();
     for (std::size_t w = 0; w < words; ++w) {
       if ((words_[w] & other.words_[w]) != 0) return true;
