@@ -1,0 +1,167 @@
+#!/usr/bin/python3
+"""Do the paper's four findings hold under other radios and protocols? (issue 14, part 4)
+
+Run it with Debian's Python (python3-numpy, python3-scipy), from the repository root:
+
+    /usr/bin/python3 tools/radio_study.py --out results/radio_study [--arenas 25] [--duration 600]
+        [--jobs 2] [--mcswarm build/release/apps/mcswarm/mcswarm] [--variants paper,shadowing,...]
+
+Each variant is the paper's study (4 cohesion policies x 4 radio ranges x arenas 1..N) with one
+thing changed, run by `mcswarm sweep` into its own result store (<out>/<variant>.sqlite; a rerun
+resumes it). The radio range is the paper's k in {1/8, 1/4, 1/2, 1} wherever the link model is the
+paper's. The log-distance models have no k; their range is set by the transmit power instead,
+matched to each k by the distance at which the PDR falls to half the paper's pdr_max (0.475):
+d = 0.5 + 1/k = 8.5, 4.5, 2.5 and 1.5 m. Without shadowing the log-distance model's PDR is 0.475
+at an SNR of -1.582 dB (32-byte frames), so P_tx = -1.582 - (-95) + 40.05 + 40 log10(d) dBm:
+-19.4, -30.4, -40.6 and -49.5 dBm. Each level is then labelled with its k, and the findings are
+checked exactly as tools/compare_studies.py checks them (its check_findings: medians at 300 and
+600 s; "a > b" at both times, "a ~ b" closer to each other than to any other policy, "a >> b" at
+least 10 points apart).
+
+Variants:
+  paper             the paper's radio and MAC (the reference for this reduced study)
+  shadowing         log-distance path loss with 4 dB log-normal shadowing (correlated over 1 m and
+                    5 s) and the 802.15.4 O-QPSK curve
+  obstacle          the same plus 6 dB per obstacle on the line of sight (the arena's walls
+                    enclose the robots and so are never crossed)
+  gilbert-elliott   the paper's law with bursts: a two-state channel per pair, mean 10 s good and
+                    0.5 s bad (nothing arrives in a burst)
+  airtight          the paper's radio, AirTight's unicast MAC (one copy to every peer)
+  flooding          the paper's radio, Glossy/LWB-style flooding (no acks: never in HI, so mixed
+                    criticality never applies cohesion)
+
+Writes <out>/findings.md (the table of findings per variant, and the medians behind them) and
+prints it. Exit status 0 when every sweep ran (whatever the findings say), 1 when a sweep failed,
+2 for bad arguments.
+"""
+
+import argparse
+import os
+import sqlite3
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import compare_studies  # noqa: E402  (the findings, stated once)
+
+PAPER_KS = [0.125, 0.25, 0.5, 1.0]
+K_LABELS = {0.125: "1/8", 0.25: "1/4", 0.5: "1/2", 1.0: "1"}
+# P_tx matched to each k (module docstring), in the order of PAPER_KS.
+MATCHED_TX_POWER_DBM = [-19.4, -30.4, -40.6, -49.5]
+POLICIES = compare_studies.POLICIES
+
+POLICY_AXIS = '[[sweep.axes]]\nkey = "explorer.cohesion"\nvalues = ["none", "constant", "half", "mixed"]\n'
+
+
+def k_axis():
+    return '[[sweep.axes]]\nkey = "radio.link.k"\nvalues = [0.125, 0.25, 0.5, 1.0]\n'
+
+
+def tx_power_axis():
+    values = ", ".join(f"{p}" for p in MATCHED_TX_POWER_DBM)
+    return f'[[sweep.axes]]\nkey = "radio.link.tx_power_dbm"\nvalues = [{values}]\n'
+
+
+def seed_axis(arenas):
+    return f'[[sweep.axes]]\nkey = "experiment.seed"\nrange = [1, {arenas}]\n'
+
+
+# name -> (the config's tables, the range axis, the key of the range axis)
+VARIANTS = {
+    "paper": ("", k_axis, "radio.link.k"),
+    "shadowing": ('[radio.link]\nmodel = "log-distance"\nshadowing_sigma_db = 4.0\n', tx_power_axis,
+                  "radio.link.tx_power_dbm"),
+    "obstacle": ('[radio.link]\nmodel = "obstacle"\nshadowing_sigma_db = 4.0\nobstacle_loss_db = 6.0\n',
+                 tx_power_axis, "radio.link.tx_power_dbm"),
+    "gilbert-elliott": ('[radio.link]\nmodel = "gilbert-elliott"\nmean_good_s = 10.0\nmean_bad_s = 0.5\n'
+                        'bad_pdr_factor = 0.0\n', k_axis, "radio.link.k"),
+    "airtight": ('[radio.mac]\nprotocol = "airtight"\n', k_axis, "radio.link.k"),
+    "flooding": ('[radio.mac]\nprotocol = "flooding"\n', k_axis, "radio.link.k"),
+}
+
+
+def config_text(variant, arenas, duration):
+    tables, range_axis, _ = VARIANTS[variant]
+    return (f"# {variant}: written by tools/radio_study.py\n[experiment]\nduration_s = {duration}\n\n{tables}\n"
+            f"{POLICY_AXIS}\n{range_axis()}\n{seed_axis(arenas)}")
+
+
+def run_sweep(mcswarm, out, variant, arenas, duration, jobs):
+    config = os.path.join(out, f"{variant}.toml")
+    with open(config, "w", encoding="utf-8") as f:
+        f.write(config_text(variant, arenas, duration))
+    db = os.path.join(out, f"{variant}.sqlite")
+    print(f"{variant}: mcswarm sweep --config {config} --db {db} --jobs {jobs}", flush=True)
+    return subprocess.run([mcswarm, "sweep", "--config", config, "--db", db, "--jobs", str(jobs)],
+                          check=False).returncode == 0
+
+
+def read_samples(db, range_key, np):
+    """{(policy, k, time_s): coverage array}, the range axis' values mapped to the paper's k."""
+    levels = PAPER_KS if range_key == "radio.link.k" else MATCHED_TX_POWER_DBM
+    to_k = {round(float(level), 9): k for level, k in zip(levels, PAPER_KS)}
+    connection = sqlite3.connect(db)
+    try:
+        rows = connection.execute(
+            "SELECT r.policy, a.value, s.time_s, s.coverage FROM runs AS r"
+            " JOIN assignments AS a ON a.run_id = r.run_id AND a.key = ?"
+            " JOIN series AS s ON s.run_id = r.run_id WHERE s.time_s IN (95, 300, 600, 1200)", (range_key,)).fetchall()
+    finally:
+        connection.close()
+    samples = {}
+    for policy, level, time_s, coverage in rows:
+        k = to_k[round(float(level), 9)]
+        samples.setdefault((policy, compare_studies.k_key(k), int(round(time_s))), []).append(float(coverage))
+    return {cell: np.array(values) for cell, values in samples.items()}
+
+
+def findings_report(results, np):
+    lines = ["| k | the paper | " + " | ".join(results) + " |", "|---|---|" + "---|" * len(results)]
+    checks = {variant: compare_studies.check_findings(study) for variant, study in results.items()}
+    first = next(iter(checks.values()))
+    for i, (k, words, _) in enumerate(first):
+        cells = []
+        for variant in results:
+            failures = checks[variant][i][2]
+            cells.append("holds" if not failures else "fails: " + "; ".join(failures))
+        lines.append(f"| {K_LABELS[k]} | {words} | " + " | ".join(cells) + " |")
+    medians = ["", "Median coverage at 300 s / 600 s:", "",
+               "| variant | k | " + " | ".join(POLICIES) + " |", "|---|---|" + "---|" * len(POLICIES)]
+    for variant, study in results.items():
+        for k in PAPER_KS:
+            values = [f"{study.median(p, k, 300):.3f} / {study.median(p, k, 600):.3f}" for p in POLICIES]
+            medians.append(f"| {variant} | {K_LABELS[k]} | " + " | ".join(values) + " |")
+    return "\n".join(lines + medians) + "\n"
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", required=True, help="directory for the configs, stores and findings.md")
+    parser.add_argument("--arenas", type=int, default=25, help="arenas (seeds) 1..N per cell (default 25)")
+    parser.add_argument("--duration", type=int, default=600, help="simulated seconds per run (>= 600; default 600)")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--mcswarm", default="build/release/apps/mcswarm/mcswarm")
+    parser.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of: " + ", ".join(VARIANTS))
+    args = parser.parse_args(argv)
+    variants = [v for v in args.variants.split(",") if v]
+    unknown = [v for v in variants if v not in VARIANTS]
+    if unknown or not variants or args.arenas < 1 or args.duration < 600:
+        parser.error(f"unknown variants {unknown}" if unknown else "need variants, --arenas >= 1, --duration >= 600")
+    np, _ = compare_studies.import_packages()
+    os.makedirs(args.out, exist_ok=True)
+    results = {}
+    for variant in variants:
+        if not run_sweep(args.mcswarm, args.out, variant, args.arenas, args.duration, args.jobs):
+            print(f"{variant}: the sweep failed", file=sys.stderr)
+            return 1
+        samples = read_samples(os.path.join(args.out, f"{variant}.sqlite"), VARIANTS[variant][2], np)
+        results[variant] = compare_studies.Study(variant, samples, np)
+    report = findings_report(results, np)
+    with open(os.path.join(args.out, "findings.md"), "w", encoding="utf-8") as f:
+        f.write(report)
+    print(report)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
