@@ -1,12 +1,18 @@
 # The library's modules, lowest first. Each module M is the object library mcswarm_M built from
 # src/mcswarm/M/*.cpp; it may use every module listed before it and none after it.
-set(MCSWARM_MODULES core world robot radio app sim experiment)
+set(MCSWARM_MODULES core world robot radio app sim trace experiment)
 
 set(_mcswarm_below "")
 foreach(module IN LISTS MCSWARM_MODULES)
   file(GLOB _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mcswarm/${module}/*.cpp)
   if(_sources)
     add_library(mcswarm_${module} OBJECT ${_sources})
+    # Position-independent, so that the same objects link into the Python extension (a shared
+    # object) as well as into the programs. Without -fPIC's assumption that a global function may
+    # be replaced at load time, which would keep GCC from inlining it within its own file: nothing
+    # here is interposed. (README, "Python": the CLI's run costs the same as before.)
+    set_target_properties(mcswarm_${module} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(mcswarm_${module} PRIVATE -fno-semantic-interposition)
     target_include_directories(mcswarm_${module} PUBLIC ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(mcswarm_${module} PUBLIC mcswarm_options fmt::fmt ${_mcswarm_below})
     list(APPEND MCSWARM_OBJECT_MODULES ${module})
@@ -19,6 +25,8 @@ foreach(module IN LISTS MCSWARM_MODULES)
   set(MCSWARM_OBJECTS_${module} ${_mcswarm_below} mcswarm_${module})
   list(APPEND _mcswarm_below mcswarm_${module})
 endforeach()
+# zlib writes and reads the trace format's gzip sections (docs/trace-format.md).
+target_link_libraries(mcswarm_trace PUBLIC ZLIB::ZLIB)
 get_target_property(_experiment_type mcswarm_experiment TYPE)
 if(_experiment_type STREQUAL "INTERFACE_LIBRARY")
   target_link_libraries(mcswarm_experiment INTERFACE tomlplusplus::tomlplusplus SQLite::SQLite3)

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/det_math.hpp"
 #include "mcswarm/core/error.hpp"
 
 namespace mcswarm {
@@ -37,7 +38,13 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   if (in.criticality == Criticality::kHi) last_hi_ = now;
 
   const CellIndex cur = cell_of(in.pose.position);
-  MCSWARM_ASSERT(cur.valid(), "a robot left the 61 x 61 map");
+  // Reachable with a config whose walls stand beyond the map (arena.half_extent > 3.05 m): bad
+  // input, not a broken invariant.
+  if (!cur.valid()) {
+    fail("explorer node{} at tick {}: the robot is at ({}, {}) m, outside the 61 x 61 map (+-3.05 m); an arena "
+         "whose walls stand beyond the map (arena.half_extent > 3.05) lets robots leave it",
+         self_.value(), now.count(), in.pose.position.x, in.pose.position.y);
+  }
 
   // 2. Obstacles seen by the rangefinders (most steps see none, and skip the call).
   bool clear = true;
@@ -103,7 +110,7 @@ void ExplorerController::mark_occupied_from_ranges(const Perception& in, CellInd
   for (std::size_t i = 0; i < kRangefinderCount; ++i) {
     const double range = in.ranges[i];
     if (!(range < settings_.obstacle_range)) continue;
-    if (!cos_sin_yaw) cos_sin_yaw = Vec2{std::cos(in.pose.yaw), std::sin(in.pose.yaw)};
+    if (!cos_sin_yaw) cos_sin_yaw = unit_vector(in.pose.yaw);
     // The reference measures from the body centre along the (not quite unit) mount direction,
     // leaving out the ~3.5 cm from the centre to the sensor, so the estimate falls short of the
     // surface; copied as is.
@@ -169,7 +176,7 @@ WheelCommand ExplorerController::steer(const Pose& pose) const {
     // error and zero when the goal is behind. It only ever limits the speed while dwelling. (Only
     // worked out here: a robot spinning on the spot does not need its cosine.)
     const double forward = std::fabs(error) < std::numbers::pi / 2
-                               ? std::cos(error) * euclidean_distance(cell_centre(goal_), pose.position) / horizon
+                               ? dmath::sincos(error).cos * euclidean_distance(cell_centre(goal_), pose.position) / horizon
                                : 0.0;
     const double linear = std::min(forward, cap - std::fabs(turn));
     wheels = {linear + turn, linear - turn};
