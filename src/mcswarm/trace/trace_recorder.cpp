@@ -124,7 +124,7 @@ void TraceRecorder::record_transmissions(const SimulationState& state) {
     trace_.transmissions.push_back({state.now, NodeId(static_cast<NodeId::rep_type>(sender)), kind});
     std::uint8_t bits = 0;  // the byte of receivers 8k .. 8k + 7 being filled
     for (std::size_t receiver = 0; receiver < robots; ++receiver) {
-      const std::optional<Frame>& heard = state.received[receiver].frame;
+      const FrameRef& heard = state.received[receiver].frame;
       if (heard && heard->sender.index() == sender && receiver != sender)
         bits |= static_cast<std::uint8_t>(1U << (receiver % 8));
       if (receiver % 8 == 7 || receiver + 1 == robots) {
