@@ -15,6 +15,7 @@
 
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/radio/link_model.hpp"
+#include "mcswarm/radio/radio_math.hpp"
 #include "mcswarm/radio/shadowing.hpp"
 #include "mcswarm/world/raycast.hpp"
 
@@ -51,7 +52,9 @@ TEST(OqpskCurve, LimitsAtLowAndHighSnr) {
 TEST(OqpskCurve, FromTheCertainSnrUpTheFormulaGivesExactlyOne) {
   // oqpsk_packet_delivery answers 1 there without evaluating the formula; the formula agrees.
   for (double snr = kOqpskCertainSnrDb; snr <= 40.0; snr += 0.001) {
-    ASSERT_EQ(std::pow(1.0 - oqpsk_bit_error_rate(std::pow(10.0, snr / 10.0)), 8.0 * 127), 1.0) << snr;
+    // The formula as the code evaluates it: e^(8 L ln(1 - BER)) with 10^(SNR/10) = e^(SNR ln(10) / 10).
+    const double ber = oqpsk_bit_error_rate(radio_math::det_exp(snr * (std::log(10.0) / 10.0)));
+    ASSERT_EQ(radio_math::det_exp(8.0 * 127 * radio_math::det_log(1.0 - ber)), 1.0) << snr;
     ASSERT_EQ(oqpsk_packet_delivery(snr, 127), 1.0) << snr;
   }
   EXPECT_LT(oqpsk_packet_delivery(kOqpskCertainSnrDb - 2.0, 127), 1.0);

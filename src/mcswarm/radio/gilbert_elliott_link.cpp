@@ -10,6 +10,7 @@
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/core/random.hpp"
+#include "mcswarm/radio/radio_math.hpp"
 #include "mcswarm/radio/settings_checks.hpp"
 
 namespace mcswarm {
@@ -34,8 +35,8 @@ class GilbertElliottChannel final : public LinkChannel {
       : model_(model),
         seed_(environment.seed),
         node_count_(environment.node_count),
-        log_stay_{std::log1p(-1.0 / (model.mean_good_s * kTicksPerSecond)),
-                  std::log1p(-1.0 / (model.mean_bad_s * kTicksPerSecond))},
+        log_stay_{radio_math::det_log1p(-1.0 / (model.mean_good_s * kTicksPerSecond)),
+                  radio_math::det_log1p(-1.0 / (model.mean_bad_s * kTicksPerSecond))},
         pairs_(environment.node_count < 2 ? 0 : environment.node_count * (environment.node_count - 1) / 2) {}
 
   void delivery_probabilities(Tick t, NodeId sender, std::span<const Vec2> positions, std::span<double> pdr) override {
@@ -91,7 +92,7 @@ class GilbertElliottChannel final : public LinkChannel {
     const double log_stay = log_stay_[bad ? 1 : 0];
     if (log_stay == -std::numeric_limits<double>::infinity()) return 1;  // a mean of one tick
     const double u = 1.0 - counter_uniform(stream_key(seed_, StreamKind::kGilbertElliott, pair, index));  // (0, 1]
-    return 1 + static_cast<std::int64_t>(std::floor(std::log(u) / log_stay));
+    return 1 + static_cast<std::int64_t>(std::floor(radio_math::det_log(u) / log_stay));
   }
 
   GilbertElliottLink model_;

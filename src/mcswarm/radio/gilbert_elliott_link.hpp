@@ -14,8 +14,9 @@
 // mean_bad / (mean_good + mean_bad); so the long-run PDR is
 // PDR_good(d) * (1 - (1 - bad_pdr_factor) * mean_bad / (mean_good + mean_bad)).
 //
-// Determinism: sojourn k of pair p has length 1 + floor(ln(u) / ln(1 - q)) with u a keyed uniform
-// from (seed, kGilbertElliott, p, k) (the initial state from (seed, kGilbertElliott, p, 0, 1)), so
+// Determinism: sojourn k of pair p has length 1 + floor(ln(u) / ln(1 - q)) (logarithms from
+// radio_math.hpp, the same bits on every machine) with u a keyed uniform from
+// (seed, kGilbertElliott, p, k) (the initial state from (seed, kGilbertElliott, p, 0, 1)), so
 // the state at any tick is a function of the seed alone. The channel keeps each pair's current
 // sojourn and advances it lazily to the tick asked (and restarts from sojourn 0 if asked about an
 // earlier tick), so the answers depend neither on how often nor in which order it is asked; the

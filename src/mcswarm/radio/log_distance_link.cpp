@@ -6,11 +6,16 @@
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/radio/radio_math.hpp"
 #include "mcswarm/radio/settings_checks.hpp"
 #include "mcswarm/radio/shadowing.hpp"
 #include "mcswarm/world/raycast.hpp"
 
 namespace mcswarm {
+
+using radio_math::det_exp;
+using radio_math::det_log;
+using radio_math::det_log10;
 
 double oqpsk_bit_error_rate(double snr) {
   // (-1)^k C(16, k) for k = 2..16.
@@ -19,7 +24,7 @@ double oqpsk_bit_error_rate(double snr) {
   double sum = 0.0;
   for (std::size_t i = 0; i < kSignedBinomial.size(); ++i) {
     const double k = static_cast<double>(i + 2);
-    sum += kSignedBinomial[i] * std::exp(20.0 * snr * (1.0 / k - 1.0));
+    sum += kSignedBinomial[i] * det_exp(20.0 * snr * (1.0 / k - 1.0));
   }
   // The alternating sum loses a few ulps to cancellation at low SNR; the BER stays in [0, 0.5].
   return std::clamp(8.0 / 15.0 * (1.0 / 16.0) * sum, 0.0, 0.5);
@@ -29,12 +34,15 @@ double oqpsk_packet_delivery(double snr_db, std::uint32_t bytes) {
   // From 6.5 dB up the BER is below 4 exp(-44.7) = 1.6e-19, so 1 - BER rounds to 1 and so does the
   // PDR: answer without the 15 exponentials (a test checks the formula gives exactly 1 there).
   if (snr_db >= kOqpskCertainSnrDb) return 1.0;
-  const double ber = oqpsk_bit_error_rate(std::pow(10.0, snr_db / 10.0));
-  return std::pow(1.0 - ber, 8.0 * static_cast<double>(bytes));
+  // 10^(SNR/10) = e^(SNR ln(10) / 10); (1 - BER)^(8 L) = e^(8 L ln(1 - BER)), 1 - BER rounded first
+  // as in the formula (so a BER below half an ulp of 1 gives exactly 1).
+  constexpr double kLn10Over10 = 0x1.d791c5f888822p-3;  // ln(10) / 10, rounded
+  const double ber = oqpsk_bit_error_rate(det_exp(snr_db * kLn10Over10));
+  return det_exp(8.0 * static_cast<double>(bytes) * det_log(1.0 - ber));
 }
 
 double LogDistanceLink::path_loss_db(double distance) const {
-  return reference_loss_db + 10.0 * exponent * std::log10(std::max(distance, reference_distance_m) / reference_distance_m);
+  return reference_loss_db + 10.0 * exponent * det_log10(std::max(distance, reference_distance_m) / reference_distance_m);
 }
 
 void LogDistanceLink::validate(std::string_view key_path) const {

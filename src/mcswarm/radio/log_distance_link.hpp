@@ -33,6 +33,9 @@
 // met), counting the walls and obstacles of the arena that the straight segment between the two
 // nodes' positions meets (StaticScene::segment_crossings; touching counts). In a run without a
 // scene there is nothing to meet.
+//
+// The exponentials and logarithms above are radio_math.hpp's deterministic ones, so every machine
+// computes the same PDRs.
 #pragma once
 
 #include <cstdint>

@@ -5,7 +5,9 @@
 #include <numbers>
 
 #include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/det_math.hpp"
 #include "mcswarm/core/random.hpp"
+#include "mcswarm/radio/radio_math.hpp"
 
 namespace mcswarm {
 
@@ -22,7 +24,7 @@ double standard_normal_quantile(double p) {
                                     3.754408661907416e+00};
   constexpr double kTail = 0.02425;
   const auto tail = [&](double q) {  // the lower tail at q < kTail
-    const double x = std::sqrt(-2.0 * std::log(q));
+    const double x = std::sqrt(-2.0 * radio_math::det_log(q));
     return (((((c[0] * x + c[1]) * x + c[2]) * x + c[3]) * x + c[4]) * x + c[5]) /
            ((((d[0] * x + d[1]) * x + d[2]) * x + d[3]) * x + 1.0);
   };
@@ -61,7 +63,8 @@ struct Corner {
 Corner corner(double coordinate) {
   const double lower = std::floor(coordinate);
   const double angle = 0.5 * std::numbers::pi * (coordinate - lower);
-  return {static_cast<std::int64_t>(lower), {std::cos(angle), std::sin(angle)}};
+  const dmath::SinCos w = dmath::sincos(angle);
+  return {static_cast<std::int64_t>(lower), {w.cos, w.sin}};
 }
 
 // Two signed spatial knot indices in one key index (each as 32 bits; arenas span far fewer knots).

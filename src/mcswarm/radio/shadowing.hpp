@@ -27,7 +27,8 @@
 //
 // Gaussians come from our own inverse normal CDF (Acklam's rational approximation, relative error
 // below 1.2e-9), applied to a keyed uniform strictly inside (0, 1); nothing depends on the standard
-// library's distributions.
+// library's distributions, and its logarithm and the weights' cosines and sines are the
+// deterministic ones (radio_math.hpp, core/det_math.hpp), so every machine gets the same field.
 #pragma once
 
 #include <cstddef>
