@@ -49,6 +49,6 @@ def test_run_takes_a_config_with_overrides_and_the_keyword_overrides_win():
 
 def test_a_config_file_is_read_like_the_cli_reads_it(tmp_path):
     path = tmp_path / "short.toml"
-    path.write_text(mcswarm.Config.paper().text.replace("duration_s = 1200", "duration_s = 15"))
+    path.write_text(mcswarm.Config.paper().text + "\n[experiment]\nduration_s = 15\n")
     assert len(mcswarm.run(path)) == 15
     assert len(mcswarm.run(mcswarm.Config.load(path))) == 15

@@ -59,12 +59,6 @@ Simulation run_experiment(const ExperimentConfig& config, const RunOptions& opti
   return simulation;
 }
 
-std::string run_config_text(const ConfigSource& source, std::span<const Assignment> assignments) {
-  ConfigSource with_run = source;
-  with_run.overrides.insert(with_run.overrides.end(), assignments.begin(), assignments.end());
-  return resolved_config_text(with_run);
-}
-
 TraceHeader make_trace_header(const ExperimentConfig& config, std::string config_text) {
   TraceHeader header;
   header.program_version = MCSWARM_VERSION;

@@ -21,8 +21,9 @@
 // `validate(key_path) const` and either `double delivery_probability(double metres) const` (a
 // distance-only model: the channel comes for free) or
 // `std::unique_ptr<LinkChannel> make_channel(const LinkEnvironment&) const`; one more alternative
-// here; and its keys in the config's key table. Every settings struct lists its fields with units,
-// defaults and valid ranges, which is what its keys are.
+// here; and its declaration with its config keys in experiment/config_keys.cpp (which `mcswarm
+// list`, `config show` and docs/config.md follow). Every settings struct lists its fields with
+// units, defaults and valid ranges, which is what its keys are.
 #pragma once
 
 #include <memory>
