@@ -158,6 +158,98 @@ struct Separation {
   [[nodiscard]] std::string range_text() const { return ">= 0"; }
 };
 
+/// A unicast buffer's recipient: a node index, or "all" (one copy to every other node).
+struct Recipient {
+  using Value = std::optional<NodeId>;
+  void read(TomlReader& table, std::string_view key, std::optional<NodeId>& out) const {
+    const toml::node* node = table.raw(key);
+    if (node == nullptr) return;
+    if (const auto* text = node->as_string(); text != nullptr && text->get() == "all") {
+      out.reset();
+    } else if (const auto* index = node->as_integer(); index != nullptr && index->get() >= 0 && index->get() < kMaxRobots) {
+      out = NodeId(static_cast<NodeId::rep_type>(index->get()));
+    } else {
+      table.fail_at(key, fmt::format("expected a node index in [0, {}] or \"all\"", kMaxRobots - 1));
+    }
+  }
+  [[nodiscard]] std::string literal(const std::optional<NodeId>& value) const {
+    return value ? fmt::format("{}", value->index()) : "\"all\"";
+  }
+  [[nodiscard]] std::string type() const { return "integer | \"all\""; }
+  [[nodiscard]] std::string range_text() const { return fmt::format("in [0, {}]", kMaxRobots - 1); }
+};
+
+/// The trace model's default table: the paper's law at k = 1/4, 0.95 / (1 + (0.25 (d - 0.5))^2), at
+/// a few distances (rounded to 3 digits), so that `model = "trace"` works out of the box.
+const MeasuredTraceLink kExampleTrace{
+    .source = "",
+    .points = {{0.5, 0.95}, {1, 0.935}, {2, 0.833}, {3, 0.683}, {4, 0.538}, {6, 0.329}, {8, 0.21}, {10, 0.143}, {15, 0.067}}};
+
+/// The measured trace's table: `points = [[distance_m, pdr], ...]` inline, or `file` = a CSV of
+/// "distance_m,pdr" lines (trace_link.hpp), not both. The canonical text always writes the points,
+/// so a run's effective config (its identity) carries the table itself, not a path.
+class TraceTable final : public Member<MeasuredTraceLink> {
+ public:
+  void read(TomlReader& table, MeasuredTraceLink& trace) const override {
+    if (table.has("points") && table.has("file")) table.fail_at("file", "give either points or file, not both");
+    if (const auto file = table.string("file")) {
+      try {
+        trace = MeasuredTraceLink::from_csv(*file);
+      } catch (const Error& e) {
+        table.fail_at("file", e.what());
+      }
+    }
+    const toml::node* node = table.raw("points");
+    if (node == nullptr) return;
+    const auto* array = node->as_array();
+    if (array == nullptr) table.fail_at("points", "expected an array of [distance_m, pdr] pairs");
+    MeasuredTraceLink read{.source = "", .points = {}};
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const auto* pair = (*array)[i].as_array();
+      const auto distance = pair != nullptr && pair->size() == 2 ? (*pair)[0].value<double>() : std::nullopt;
+      const auto pdr = pair != nullptr && pair->size() == 2 ? (*pair)[1].value<double>() : std::nullopt;
+      if (!distance || !pdr) table.fail_at("points", fmt::format("element {} is not a [distance_m, pdr] pair of numbers", i));
+      read.points.push_back({.distance_m = *distance, .pdr = *pdr});
+    }
+    try {
+      read.validate("the table");
+    } catch (const Error& e) {
+      table.fail_at("points", e.what());
+    }
+    trace = std::move(read);
+  }
+  void discard(TomlReader& table) const override {
+    table.consume("points");
+    table.consume("file");
+  }
+  void write(TomlWriter& out, const MeasuredTraceLink& trace) const override {
+    std::vector<std::string> pairs;
+    for (const TracePoint& p : trace.points) {
+      pairs.push_back(fmt::format("[{}, {}]", toml_literal(SweepValue{p.distance_m}), toml_literal(SweepValue{p.pdr})));
+    }
+    out.value("points", fmt::format("[{}]", fmt::join(pairs, ", ")));
+  }
+  void document(DocBuilder& docs, const MeasuredTraceLink& defaults) const override {
+    TomlWriter values;
+    write(values, defaults);
+    ConfigKeyInfo& points = docs.add(ConfigKeyInfo::Kind::kKey, docs.path("points"));
+    points.type = "array of [float, float]";
+    points.unit = "m, PDR";
+    points.range = "distances >= 0, increasing; PDRs in [0, 1]";
+    points.default_value = values.inline_entries().front().second;
+    points.description = "the table [[distance_m, pdr], ...], linear between points, held at the ends (default: the "
+                         "paper's law at k = 1/4, sampled)";
+    ConfigKeyInfo& file = docs.add(ConfigKeyInfo::Kind::kKey, docs.path("file"));
+    file.type = "string";
+    file.description = "instead of points: a CSV file of \"distance_m,pdr\" lines ('#' comments, an optional header), "
+                       "relative to the working directory";
+  }
+  void names(std::vector<std::string_view>& out) const override {
+    out.push_back("points");
+    out.push_back("file");
+  }
+};
+
 // ------------------------------------------------------------------------------------ [sweep]
 
 bool is_sweepable_key(std::string_view path);
@@ -383,6 +475,44 @@ Members<LinkModel> declare_link() {
                         {"m", "receivers at distance <= range can hear the sender"}),
       key<UnitDiscLink>("pdr", &UnitDiscLink::pdr, real(NumberRange::positive_up_to(1)), {"", "PDR inside the range"}),
   };
+  using L = LogDistanceLink;
+  const NumberRange any{};  // any finite number
+  const Members<L> propagation{
+      key<L>("tx_power_dbm", &L::tx_power_dbm, real(any), {"dBm", "P_tx, the transmit power (-25: the CC2420's lowest)"}),
+      key<L>("reference_loss_db", &L::reference_loss_db, real(any),
+             {"dB", "PL(d_ref), the path loss at the reference distance (40.05: free space at 1 m, 2.4 GHz)"}),
+      key<L>("reference_distance_m", &L::reference_distance_m, real(NumberRange::positive()),
+             {"m", "d_ref; closer links have the loss PL(d_ref)"}),
+      key<L>("exponent", &L::exponent, real(NumberRange::positive()),
+             {"", "n: PL(d) = PL(d_ref) + 10 n log10(d / d_ref) (2 free space, 4 near the floor)"}),
+      key<L>("noise_floor_dbm", &L::noise_floor_dbm, real(any), {"dBm", "N: SNR = P_tx - PL(d) - shadowing - attenuation - N"}),
+      key<L>("packet_bytes", &L::packet_bytes, integer<std::uint32_t>(1, 127),
+             {"bytes", "L: PDR = (1 - BER_O-QPSK(SNR))^(8 L), IEEE 802.15.4 at 2.4 GHz"}),
+      key<L>("shadowing_sigma_db", &L::shadowing_sigma_db, real(NumberRange::non_negative()),
+             {"dB", "sigma of the log-normal shadowing per link pair (0: none)"}),
+      key<L>("correlation_distance_m", &L::correlation_distance_m, real(NumberRange::positive()),
+             {"m", "the shadowing's lattice step over the link midpoint: decorrelated within two steps"}),
+      key<L>("correlation_time_s", &L::correlation_time_s, real(NumberRange::positive()),
+             {"s", "the shadowing's lattice step in time: decorrelated within two steps"}),
+  };
+  using O = ObstacleLink;
+  const Members<O> obstacle{
+      part<O, L>(&O::propagation, propagation),
+      key<O>("wall_loss_db", &O::wall_loss_db, real(NumberRange::non_negative()),
+             {"dB", "loss per arena wall met by the straight line between the two robots"}),
+      key<O>("obstacle_loss_db", &O::obstacle_loss_db, real(NumberRange::non_negative()),
+             {"dB", "loss per obstacle met by that line"}),
+  };
+  using GE = GilbertElliottLink;
+  const Members<GE> bursty{
+      part<GE, PaperLinkModel>(&GE::good, paper),
+      key<GE>("bad_pdr_factor", &GE::bad_pdr_factor, real(NumberRange::closed(0, 1)),
+              {"", "the bad state's PDR as a fraction of the good state's (the paper's law)"}),
+      key<GE>("mean_good_s", &GE::mean_good_s, real(NumberRange::closed(0.01, 1e9)),
+              {"s", "mean sojourn in the good state (geometric, per link pair)"}),
+      key<GE>("mean_bad_s", &GE::mean_bad_s, real(NumberRange::closed(0.01, 1e9)),
+              {"s", "mean burst: sojourn in the bad state (geometric, per link pair)"}),
+  };
   return {
       choice<LinkModel, LinkModel>(
           "model", "Link models", "the radio propagation model: the probability that a frame reaches a receiver",
@@ -394,6 +524,19 @@ Members<LinkModel> declare_link() {
               alternative<LinkModel, PerfectLink>(PerfectLink::kName, {}, "every frame arrives, at any distance (PDR 1)",
                                                   {}),
               alternative<LinkModel, UnitDiscLink>(UnitDiscLink::kName, {}, "PDR pdr up to range, 0 beyond", disc),
+              alternative<LinkModel, LogDistanceLink>(
+                  LogDistanceLink::kName, {},
+                  "log-distance path loss, log-normal shadowing correlated in space and time, the 802.15.4 O-QPSK curve",
+                  propagation),
+              alternative<LinkModel, ObstacleLink>(
+                  ObstacleLink::kName, {}, "log-distance plus a loss in dB per wall and obstacle on the line of sight",
+                  obstacle),
+              alternative<LinkModel, GilbertElliottLink>(
+                  GilbertElliottLink::kName, {},
+                  "bursty losses: a two-state Gilbert-Elliott channel per link pair over the paper's law", bursty),
+              alternative<LinkModel, MeasuredTraceLink>(
+                  MeasuredTraceLink::kName, {}, "a measured table of PDR against distance, interpolated linearly",
+                  {std::make_shared<TraceTable>()}, kExampleTrace),
           }),
   };
 }
@@ -434,6 +577,47 @@ Members<MacSettings> declare_mac() {
                                   {key<std::string>("name", &itself<std::string>, Text{.max_length = 64, .required = true},
                                                     {"", "a buffer name (the other keys of a buffer are ignored)"})}),
   };
+  using AT = AirTightSettings;
+  using AB = AirTightBufferSettings;
+  using F = FloodingSettings;
+  const Members<AB> airtight_buffer{
+      key<AB>("name", &AB::name, Text{.max_length = 64, .required = true}, {"", "unique; what the application queues into"}),
+      key<AB>("criticality", &AB::criticality, OneOf<Criticality>{{{"lo", Criticality::kLo}, {"hi", Criticality::kHi}}},
+              {"", "LO buffers are emptied on the switch to HI and refused while in HI"}),
+      key<AB>("period_ticks", &AB::period, ticks(1, kMaxTickCount),
+              {"ticks", "release jitter control: at most one message per period; the analysis' T"}),
+      key<AB>("recipient", &AB::recipient, Recipient{},
+              {"", "the node every message goes to, or \"all\": one unicast copy to every other node"}),
+  };
+  const NumberRange probability_open = NumberRange::above_up_to(0, 1);
+  const NumberRange open_unit{.min = 0.0, .max = 1.0, .min_exclusive = true, .max_exclusive = true};
+  const Members<AT> airtight{
+      key<AT>("slot_table", &AT::slot_table, SlotRows{},
+              {"", "the TDMA table as for mixed-criticality; [] = node i owns slot i of N"}),
+      table_array<AT, AB>("buffers", "the unicast buffers in priority order, highest first", kMaxBuffers, &AT::buffers,
+                          AB{}, airtight_buffer),
+      key<AT>("lo_assumed_pdr", &AT::lo_assumed_pdr, real(probability_open),
+              {"", "p of FaultModel(n, LO): at most m of n transmissions fail if data and ack each arrive with p"}),
+      key<AT>("lo_confidence", &AT::lo_confidence, real(open_unit), {"", "confidence of FaultModel(n, LO)"}),
+      key<AT>("hi_assumed_pdr", &AT::hi_assumed_pdr, real(probability_open), {"", "p of FaultModel(n, HI)"}),
+      key<AT>("hi_confidence", &AT::hi_confidence, real(open_unit), {"", "confidence of FaultModel(n, HI)"}),
+  };
+  const Members<F> flooding{
+      key<F>("slot_table", &F::slot_table, SlotRows{},
+             {"", "who initiates each round's flood; [] = node i owns round i of N"}),
+      table_array<F, std::string>("buffers", "buffer names in priority order, each its own FIFO", kMaxBuffers, &F::buffers,
+                                  std::string{},
+                                  {key<std::string>("name", &itself<std::string>, Text{.max_length = 64, .required = true},
+                                                    {"", "a buffer name"})}),
+      key<F>("repeats", &F::repeats, integer<std::uint32_t>(0, static_cast<double>(kMaxRepeats)),
+             {"", "extra floods of every message in later rounds"}),
+      key<F>("transmissions", &F::transmissions, integer<std::uint32_t>(1, 100),
+             {"", "N_TX: transmissions of every node in a flood (Glossy)"}),
+      key<F>("relay_steps", &F::relay_steps, integer<std::uint32_t>(1, 200),
+             {"", "synchronous transmission steps within the round's slot"}),
+      key<F>("alignment", &F::alignment, real(NumberRange::closed(0, 1)),
+             {"", "c: chance that each concurrent relay beyond the first stays constructive"}),
+  };
   return {
       choice<MacSettings, MacSettings>(
           "protocol", "MAC protocols", "the medium access protocol of every node", &itself<MacSettings>,
@@ -446,6 +630,14 @@ Members<MacSettings> declare_mac() {
                                           "the earlier paper's baseline: repeats + 1 copies, listen before talk, no "
                                           "acks, always LO",
                                           naive),
+              alternative<MacSettings, AT>(AirTightMac::kName, {},
+                                           "AirTight's point-to-point variant: unicast with MAC acks, the binomial "
+                                           "fault model's switch to HI, release jitter control",
+                                           airtight),
+              alternative<MacSettings, F>(FloodingMac::kName, {},
+                                          "Glossy/LWB-style flooding: one flood per round, synchronous relays within "
+                                          "the slot, no acks, always LO",
+                                          flooding),
           }),
   };
 }
