@@ -17,6 +17,7 @@
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/core/output_file.hpp"
 #include "mcswarm/experiment/radio_experiment.hpp"
+#include "mcswarm/robot/motion.hpp"
 
 namespace mcswarm::cli {
 namespace {
@@ -194,11 +195,13 @@ void add_radio_command(CLI::App& app) {
       "  table round takes one round (N ticks) plus the wait for the first own slot.");
 
   const auto* nodes_group = "Nodes";
+  // The radio takes kMaxRadioNodes nodes, but this experiment runs on the simulation's tick, whose
+  // bodies are limited to kMaxBodies.
   o->nodes_option = command->add_option("--nodes", o->nodes,
                                         fmt::format("Number of nodes, 2..{} (with --positions: must match the file)",
-                                                    kMaxRadioNodes))
+                                                    kMaxBodies))
                         ->capture_default_str()
-                        ->check(CLI::Range(std::size_t{2}, kMaxRadioNodes))
+                        ->check(CLI::Range(std::size_t{2}, kMaxBodies))
                         ->group(nodes_group);
   o->layout_option = command->add_option("--layout", o->layout,
                                          "Where the nodes are: line (node i at (i * spacing, 0)), circle (evenly on a "

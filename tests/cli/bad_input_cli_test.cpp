@@ -90,7 +90,7 @@ const std::vector<BadInput> kBadInputs = {
      2, {"arena.obstacle_groups[0].max_count: 2147483647 is out of range: must be in [0, 60]"}},
     {"SetBrokenValue", {"run", "--set", "radio.link.k=[1, 2"}, 2, {"--set radio.link.k=[1, 2: [1, 2 is not a TOML value"}},
     {"SetDeepKey", {"run", "--set", repeated("a", 40000, ".") + "=1"}, 2, {"nested more than 32 levels deep"}},
-    {"SetTooFewRobots", {"run", "--set", "arena.robot_count=1"}, 2, {"with --set arena.robot_count=1: radio.mac", "2..64 nodes"}},
+    {"SetTooFewRobots", {"run", "--set", "arena.robot_count=1"}, 2, {"with --set arena.robot_count=1: radio.mac", "2..1024 nodes"}},
     {"SetTargetAcksAboveRobots", {"run", "--set", "arena.robot_count=5"}, 2, {"radio.mac.buffers[0].target_acks must be <= 4"}},
     {"ShowBadValue", {"config", "show", "--set", "radio.link.k=-1"}, 2, {"--set radio.link.k=-1: radio.link.k: -1 is out of range"}},
     {"ListBadValue", {"list", "--set", "explorer.cohesion=mxied"}, 2, {"'mxied' is not one of", "(did you mean 'mixed'?)"}},

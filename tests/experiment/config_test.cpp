@@ -250,7 +250,7 @@ TEST(Config, ErrorsAreBlamedOnWhereTheValueCameFrom) {
   EXPECT_THAT(error_of(both), StartsWith("--set arena.cluster_centre_limit=1.5, test.toml:2: arena.cluster_centre_limit"));
   EXPECT_THAT(error_of(builtin_with({"arena.robot_count=1"})),
               StartsWith("<built-in paper.toml> with --set arena.robot_count=1: radio.mac: the mixed-criticality MAC needs "
-                         "2..64 nodes, not 1"));
+                         "2..1024 nodes, not 1"));
 }
 
 TEST(Config, InvalidTomlIsReportedWithItsPosition) {
