@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "mcswarm/radio/mixed_criticality_mac.hpp"
+#include "mcswarm/radio/frame.hpp"
 #include "mcswarm/world/raycast.hpp"
 
 namespace mcswarm {
@@ -22,9 +22,9 @@ namespace mcswarm {
 inline constexpr std::size_t kMaxConfigBytes = 1 << 20;
 /// The deepest nesting of tables and arrays in a config or a --set value (real configs use 4).
 inline constexpr std::size_t kMaxConfigNesting = 32;
-/// Robots per run (arena.robot_count): the mixed-criticality MAC's ack sets are 64-bit sets.
+/// Robots per run (arena.robot_count); the radio itself takes up to kMaxRadioNodes (1024) nodes.
 inline constexpr int kMaxRobots = 64;
-static_assert(static_cast<std::size_t>(kMaxRobots) <= kMaxMixedCriticalityNodes);
+static_assert(static_cast<std::size_t>(kMaxRobots) <= kMaxRadioNodes);
 /// Simulated seconds per run: the per-second series is reserved up front (64 bytes per second).
 inline constexpr std::int64_t kMaxDurationSeconds = 1'000'000;
 /// Any key counted in ticks (10 ms), so that tick arithmetic stays far from overflow.
