@@ -1,6 +1,6 @@
 # The library's modules, lowest first. Each module M is the object library mcswarm_M built from
 # src/mcswarm/M/*.cpp; it may use every module listed before it and none after it.
-set(MCSWARM_MODULES core world robot radio app sim experiment)
+set(MCSWARM_MODULES core world robot radio analysis app sim experiment)
 
 set(_mcswarm_below "")
 foreach(module IN LISTS MCSWARM_MODULES)

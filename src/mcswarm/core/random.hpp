@@ -25,6 +25,7 @@ enum class StreamKind : std::uint64_t {
   kMacProtocol = 2,   ///< MAC protocols that randomise (backoff); index = node
   kController = 3,    ///< application controllers that randomise; index = node
   kNodePlacement = 4, ///< static node layouts for protocol-only experiments
+  kAnalysisMonteCarlo = 5, ///< analysis/monte_carlo: link draws of the abstract protocol model; index = node
 };
 
 /// SplitMix64's output function: a bijective mix of 64 bits.

@@ -1,0 +1,124 @@
+#include "mcswarm/analysis/attempt_distribution.hpp"
+
+#include <array>
+#include <limits>
+
+#include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/error.hpp"
+
+namespace mcswarm::analysis {
+namespace {
+
+constexpr std::size_t kMaxPeers = 64;
+constexpr double kNegligibleSurvival = 1e-30;
+constexpr std::uint32_t kMaxTabulated = 65536;
+
+// The two tails of the number of peers that have not acked, given each peer's probability
+// `unacked[i]` of not having acked: confirmed = P(count <= peers - target_acks), unconfirmed =
+// P(count > peers - target_acks). A dynamic programme over the peers in which every term is a
+// product of probabilities, so neither tail is computed as 1 minus the other.
+struct Tails {
+  double confirmed = 0.0;
+  double unconfirmed = 0.0;
+};
+
+Tails ack_tails(std::span<const double> unacked, std::uint32_t target_acks) {
+  MCSWARM_ASSERT(unacked.size() <= kMaxPeers && target_acks >= 1 && target_acks <= unacked.size(),
+                 "1 <= target_acks <= peers <= 64");
+  const std::size_t allowed = unacked.size() - target_acks;  // un-acked peers a confirmation tolerates
+  std::array<double, kMaxPeers + 1> count{};                   // count[c] = P(c peers un-acked so far)
+  count[0] = 1.0;
+  double overflow = 0.0;  // P(more than `allowed` un-acked so far)
+  for (const double x : unacked) {
+    overflow += count[allowed] * x;
+    for (std::size_t c = allowed; c >= 1; --c) count[c] = count[c] * (1.0 - x) + count[c - 1] * x;
+    count[0] *= 1.0 - x;
+  }
+  Tails tails;
+  for (std::size_t c = 0; c <= allowed; ++c) tails.confirmed += count[c];
+  tails.unconfirmed = overflow;
+  return tails;
+}
+
+void check_inputs(std::span<const double> ack_probabilities, std::uint32_t target_acks) {
+  if (ack_probabilities.empty() || ack_probabilities.size() > kMaxPeers) {
+    fail("an attempt distribution needs 1..{} peers, not {}", kMaxPeers, ack_probabilities.size());
+  }
+  if (target_acks < 1 || target_acks > ack_probabilities.size()) {
+    fail("target acks must be in 1..{} (the number of peers), not {}", ack_probabilities.size(), target_acks);
+  }
+  for (std::size_t i = 0; i < ack_probabilities.size(); ++i) {
+    const double q = ack_probabilities[i];
+    if (!(q >= 0.0 && q <= 1.0)) fail("ack probability of peer {} must be in [0, 1], not {}", i, q);
+  }
+}
+
+}  // namespace
+
+double unconfirmed_after(std::span<const double> ack_probabilities, std::uint32_t target_acks,
+                         std::uint32_t transmissions) {
+  check_inputs(ack_probabilities, target_acks);
+  std::array<double, kMaxPeers> unacked{};
+  for (std::size_t i = 0; i < ack_probabilities.size(); ++i) {
+    double x = 1.0;
+    for (std::uint32_t r = 0; r < transmissions; ++r) x *= 1.0 - ack_probabilities[i];
+    unacked[i] = x;
+  }
+  return ack_tails(std::span<const double>(unacked.data(), ack_probabilities.size()), target_acks).unconfirmed;
+}
+
+AttemptDistribution::AttemptDistribution(std::vector<double> ack_probabilities, std::uint32_t target_acks)
+    : ack_probabilities_(std::move(ack_probabilities)), target_acks_(target_acks) {
+  check_inputs(ack_probabilities_, target_acks_);
+  std::uint32_t able = 0;
+  for (const double q : ack_probabilities_) able += q > 0.0 ? 1 : 0;
+  survival_.push_back(1.0);
+  if (able < target_acks_) {
+    never_confirmed_ = true;
+    mean_ = std::numeric_limits<double>::infinity();
+    return;
+  }
+  const std::size_t peers = ack_probabilities_.size();
+  std::vector<double> unacked(peers, 1.0);
+  double confirmed_before = 0.0;  // P(T <= r)
+  while (survival_.size() < kMaxTabulated) {
+    for (std::size_t i = 0; i < peers; ++i) unacked[i] *= 1.0 - ack_probabilities_[i];
+    const Tails next = ack_tails(unacked, target_acks_);
+    const double survival_before = survival_.back();
+    // P(T = r + 1) from the smaller tail, where the difference does not cancel.
+    pmf_.push_back(survival_before <= 0.5 ? survival_before - next.unconfirmed : next.confirmed - confirmed_before);
+    survival_.push_back(next.unconfirmed);
+    confirmed_before = next.confirmed;
+    if (next.unconfirmed < kNegligibleSurvival) break;
+  }
+  for (const double s : survival_) mean_ += s;
+  const double last_hazard = hazard(static_cast<std::uint32_t>(pmf_.size()));
+  mean_ += survival_.back() * (1.0 - last_hazard) / last_hazard;  // geometric tail beyond the table
+}
+
+double AttemptDistribution::survival(std::uint32_t r) const {
+  if (never_confirmed_) return 1.0;
+  if (r < survival_.size()) return survival_[r];
+  // Beyond the table the hazard is constant: a geometric tail.
+  double s = survival_.back();
+  const double keep = 1.0 - hazard(r);
+  for (std::size_t i = survival_.size() - 1; i < r && s > 0.0; ++i) s *= keep;
+  return s;
+}
+
+double AttemptDistribution::probability(std::uint32_t r) const {
+  MCSWARM_ASSERT(r >= 1, "a message needs at least one transmission");
+  if (never_confirmed_) return 0.0;
+  if (r - 1 < pmf_.size()) return pmf_[r - 1];
+  return survival(r - 1) * hazard(r - 1);
+}
+
+double AttemptDistribution::hazard(std::uint32_t r) const {
+  if (never_confirmed_) return 0.0;
+  const std::size_t i = r < pmf_.size() ? r : pmf_.size() - 1;
+  return pmf_[i] / survival_[i];
+}
+
+double AttemptDistribution::mean() const { return mean_; }
+
+}  // namespace mcswarm::analysis

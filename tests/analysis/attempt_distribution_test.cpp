@@ -1,0 +1,116 @@
+// Tests of analysis/attempt_distribution: the closed forms checked by hand (one pair of nodes,
+// perfect links, every link at one p: the (p^2)^9 single-attempt confirmation and the geometric
+// attempt counts), a K-of-M case against brute-force enumeration, and the moments.
+#include "mcswarm/analysis/attempt_distribution.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "mcswarm/core/error.hpp"
+#include "../test_support.hpp"
+
+namespace mcswarm::analysis {
+namespace {
+
+double power(double x, int n) {
+  double r = 1.0;
+  for (int i = 0; i < n; ++i) r *= x;
+  return r;
+}
+
+TEST(AttemptDistribution, OnePairIsGeometric) {
+  // Two nodes: one peer, acks need both directions, q = p^2; T ~ Geometric(q).
+  const double p = 0.8;
+  const double q = p * p;
+  const AttemptDistribution t({q}, 1);
+  for (int r = 0; r < 30; ++r) EXPECT_NEAR(t.survival(r), power(1.0 - q, r), 1e-15) << r;
+  for (int r = 1; r < 30; ++r) EXPECT_NEAR(t.probability(r), power(1.0 - q, r - 1) * q, 1e-15) << r;
+  for (int r = 0; r < 30; ++r) EXPECT_NEAR(t.hazard(r), q, 1e-12) << r;
+  EXPECT_NEAR(t.mean(), 1.0 / q, 1e-12);
+}
+
+TEST(AttemptDistribution, PerfectLinksConfirmInOneTransmission) {
+  const AttemptDistribution t(std::vector<double>(9, 1.0), 9);
+  EXPECT_EQ(t.probability(1), 1.0);
+  EXPECT_EQ(t.survival(1), 0.0);
+  EXPECT_EQ(t.hazard(0), 1.0);
+  EXPECT_EQ(t.mean(), 1.0);
+}
+
+TEST(AttemptDistribution, EveryLinkAtOnePMatchesTheSpecsFigures) {
+  // Reference behaviour 3.6: at p = 0.95 one transmission collects all 9 acks with probability
+  // (p^2)^9 = 0.397; all acks are in after r rounds with probability (1 - (1 - p^2)^r)^9 =
+  // 0.397, 0.918, 0.992, 0.9992 for r = 1..4; about 1.69 transmissions per message.
+  const double p = 0.95;
+  const double q = p * p;
+  const AttemptDistribution t(std::vector<double>(9, q), 9);
+  EXPECT_NEAR(t.probability(1), power(q, 9), 1e-15);
+  EXPECT_NEAR(t.probability(1), 0.397, 5e-4);
+  const double expected[] = {0.397, 0.918, 0.992, 0.9992};
+  for (int r = 1; r <= 4; ++r) {
+    const double all_in = power(1.0 - power(1.0 - q, r), 9);  // max of 9 geometric attempt counts <= r
+    EXPECT_NEAR(1.0 - t.survival(r), all_in, 1e-14) << r;
+    EXPECT_NEAR(all_in, expected[r - 1], r == 4 ? 5e-5 : 5e-4) << r;
+  }
+  EXPECT_NEAR(t.mean(), 1.69, 0.005);
+  double mean = 0.0;
+  for (int r = 1; r < 200; ++r) mean += r * t.probability(r);
+  EXPECT_NEAR(mean, t.mean(), 1e-12);
+}
+
+TEST(AttemptDistribution, SomeOfThePeersAgainstEnumeration) {
+  // 4 peers with different q, 2 acks needed: P(T > r) by summing over the 16 sets of peers that
+  // have acked after r transmissions.
+  const std::vector<double> q = {0.9, 0.5, 0.3, 0.05};
+  const AttemptDistribution t(q, 2);
+  for (int r = 0; r <= 12; ++r) {
+    double unconfirmed = 0.0;
+    for (unsigned set = 0; set < 16; ++set) {
+      double p = 1.0;
+      int acked = 0;
+      for (int i = 0; i < 4; ++i) {
+        const double not_yet = power(1.0 - q[i], r);
+        const bool in = ((set >> i) & 1u) != 0;
+        p *= in ? 1.0 - not_yet : not_yet;
+        acked += in ? 1 : 0;
+      }
+      if (acked < 2) unconfirmed += p;
+    }
+    EXPECT_NEAR(t.survival(r), unconfirmed, 1e-15) << r;
+    EXPECT_NEAR(unconfirmed_after(q, 2, static_cast<std::uint32_t>(r)), unconfirmed, 1e-15) << r;
+  }
+  double total = 0.0;
+  for (std::uint32_t r = 1; r < t.tabulated(); ++r) total += t.probability(r);
+  EXPECT_NEAR(total, 1.0, 1e-14);
+}
+
+TEST(AttemptDistribution, SmallTailsKeepTheirRelativePrecision) {
+  // Deep in the tail P(T > r) ~ 9 (1 - q)^r; computed as 1 - (1 - x)^9 it would be lost.
+  const double q = 0.9;
+  const AttemptDistribution t(std::vector<double>(9, q), 9);
+  const double x = power(1.0 - q, 12);  // 1e-12
+  const double exact = 9 * x - 36 * x * x;  // 1 - (1 - x)^9 to second order
+  EXPECT_NEAR(t.survival(12) / exact, 1.0, 1e-12);
+  EXPECT_NEAR(t.hazard(12), 1.0 - (1.0 - q), 1e-9);  // P(T = 13 | T > 12) -> q
+}
+
+TEST(AttemptDistribution, AMissingPeerMeansNeverConfirmed) {
+  const AttemptDistribution t({0.9, 0.0, 0.8}, 3);
+  EXPECT_TRUE(t.never_confirmed());
+  EXPECT_EQ(t.survival(100), 1.0);
+  EXPECT_EQ(t.hazard(5), 0.0);
+  EXPECT_TRUE(std::isinf(t.mean()));
+  // ... unless fewer acks are needed.
+  EXPECT_FALSE(AttemptDistribution({0.9, 0.0, 0.8}, 2).never_confirmed());
+}
+
+TEST(AttemptDistribution, BadInputIsAnError) {
+  using mcswarm::testing::failure_of;
+  EXPECT_EQ(failure_of([] { AttemptDistribution({0.5, 1.5}, 1); }), "ack probability of peer 1 must be in [0, 1], not 1.5");
+  EXPECT_EQ(failure_of([] { AttemptDistribution({0.5, 0.5}, 3); }), "target acks must be in 1..2 (the number of peers), not 3");
+}
+
+}  // namespace
+}  // namespace mcswarm::analysis
