@@ -1,0 +1,53 @@
+#include "mcswarm/analysis/deadline_prediction.hpp"
+
+#include <array>
+
+#include "mcswarm/analysis/attempt_distribution.hpp"
+#include "mcswarm/core/error.hpp"
+
+namespace mcswarm::analysis {
+namespace {
+
+// The transmissions that fit: attempt r goes out at w + (r - 1) L and is confirmed a round later.
+std::uint32_t attempts_within(const DeadlinePrediction& settings, std::int64_t wait) {
+  const std::int64_t spare = settings.deadline.count() - wait;
+  return spare < 0 ? 0 : static_cast<std::uint32_t>(spare / static_cast<std::int64_t>(settings.table_length));
+}
+
+}  // namespace
+
+double deadline_miss_after_wait(std::span<const double> ack_probabilities, const DeadlinePrediction& settings,
+                                std::int64_t wait) {
+  if (ack_probabilities.size() < settings.target_acks) return 1.0;
+  return unconfirmed_after(ack_probabilities, settings.target_acks, attempts_within(settings, wait));
+}
+
+double deadline_miss(std::span<const double> ack_probabilities, const DeadlinePrediction& settings) {
+  if (settings.table_length < 1) fail("the slot table needs at least one slot");
+  if (ack_probabilities.size() < settings.target_acks) return 1.0;
+  // r(w) changes at most once over w = 1..L: evaluate each distinct value once.
+  const auto length = static_cast<std::int64_t>(settings.table_length);
+  double sum = 0.0;
+  std::int64_t w = 1;
+  while (w <= length) {
+    const std::uint32_t r = attempts_within(settings, w);
+    std::int64_t same = w;
+    while (same + 1 <= length && attempts_within(settings, same + 1) == r) ++same;
+    sum += static_cast<double>(same - w + 1) * unconfirmed_after(ack_probabilities, settings.target_acks, r);
+    w = same + 1;
+  }
+  return sum / static_cast<double>(length);
+}
+
+double predicted_deadline_miss(std::span<const double> peer_distances, const LinkModel& link,
+                               const DeadlinePrediction& settings) {
+  if (peer_distances.size() > 64) fail("at most 64 peers, not {}", peer_distances.size());
+  std::array<double, 64> q{};
+  for (std::size_t i = 0; i < peer_distances.size(); ++i) {
+    const double p = link.delivery_probability(peer_distances[i]);
+    q[i] = p * p;
+  }
+  return deadline_miss(std::span<const double>(q.data(), peer_distances.size()), settings);
+}
+
+}  // namespace mcswarm::analysis
