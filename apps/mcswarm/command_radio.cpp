@@ -79,7 +79,7 @@ void reject_unless(bool applies, const CLI::Option* option, std::string_view whe
 
 std::vector<Vec2> node_positions(const RadioOptions& o) {
   const std::string layout = o.positions_file.empty() || o.layout_option->count() > 0 ? o.layout : "file";
-  reject_unless(layout == "line", o.spacing_option, "to --layout line");
+  reject_unless(layout == "line" || layout == "grid", o.spacing_option, "to --layout line or grid");
   reject_unless(layout == "circle", o.radius_option, "to --layout circle");
   if (layout == "file") {
     if (o.positions_file.empty()) fail("--layout file needs --positions FILE");
@@ -90,9 +90,9 @@ std::vector<Vec2> node_positions(const RadioOptions& o) {
     return positions;
   }
   if (!o.positions_file.empty()) fail("--positions applies only to --layout file");
-  if (layout == "line") {
+  if (layout == "line" || layout == "grid") {
     if (!(o.spacing > 0.0 && std::isfinite(o.spacing))) fail("--spacing must be a distance > 0 m, not {}", o.spacing);
-    return line_layout(o.nodes, o.spacing);
+    return layout == "line" ? line_layout(o.nodes, o.spacing) : grid_layout(o.nodes, o.spacing);
   }
   if (!(o.radius > 0.0 && std::isfinite(o.radius))) fail("--radius must be a distance > 0 m, not {}", o.radius);
   return circle_layout(o.nodes, o.radius);
@@ -197,12 +197,13 @@ void add_radio_command(CLI::App& app) {
                         ->check(CLI::Range(2, 64))
                         ->group(nodes_group);
   o->layout_option = command->add_option("--layout", o->layout,
-                                         "Where the nodes are: line (node i at (i * spacing, 0)), circle (evenly on a "
-                                         "circle round the origin), or file (--positions)")
+                                         "Where the nodes are: line (node i at (i * spacing, 0)), grid (rows of "
+                                         "ceil(sqrt(N)) nodes, spacing apart), circle (evenly on a circle round the "
+                                         "origin), or file (--positions)")
                          ->capture_default_str()
-                         ->check(CLI::IsMember({"line", "circle", "file"}))
+                         ->check(CLI::IsMember({"line", "grid", "circle", "file"}))
                          ->group(nodes_group);
-  o->spacing_option = command->add_option("--spacing", o->spacing, "line: distance between neighbours (m)")
+  o->spacing_option = command->add_option("--spacing", o->spacing, "line, grid: distance between neighbours (m)")
                           ->capture_default_str()
                           ->check(CLI::PositiveNumber)
                           ->group(nodes_group);

@@ -40,6 +40,16 @@ TEST(Layouts, LineAndCircle) {
   for (const Vec2 p : circle) EXPECT_NEAR(norm(p), 2.0, 1e-15);
 }
 
+TEST(Layouts, GridFillsRowsOfCeilSqrtN) {
+  const auto grid = grid_layout(10, 0.5);  // 4 columns: rows of 4, 4 and 2
+  ASSERT_EQ(grid.size(), 10u);
+  EXPECT_EQ(grid[3], (Vec2{1.5, 0.0}));
+  EXPECT_EQ(grid[4], (Vec2{0.0, 0.5}));
+  EXPECT_EQ(grid[9], (Vec2{0.5, 1.0}));
+  const auto square = grid_layout(9, 1.0);  // 3 x 3
+  EXPECT_EQ(square[8], (Vec2{2.0, 2.0}));
+}
+
 class PositionsFile : public ::testing::Test {
  protected:
   std::filesystem::path path = std::filesystem::temp_directory_path() / "mcswarm_radio_positions_test.csv";
@@ -135,6 +145,16 @@ TEST(RadioExperiment, LossFreeRunGivesTheExactLatencies) {
   // Frames: every own slot sends one: 6000 ticks / 10 slots x 10 nodes.
   EXPECT_EQ(report.totals.payload_frames_sent + report.totals.noop_frames_sent, 6000u);
   EXPECT_EQ(report.totals.retransmissions, 0u);
+  // Every message is in the report, with the latencies above.
+  ASSERT_EQ(report.messages.size(), 1200u);
+  std::size_t confirmed = 0;
+  for (const RadioMessage& m : report.messages) {
+    if (!m.confirmed) continue;
+    ++confirmed;
+    const std::int64_t wait = m.sender == 0 ? 10 : m.sender;
+    EXPECT_EQ((*m.confirmed - m.queued).count(), wait + (m.buffer == 0 ? 10 : 20));
+  }
+  EXPECT_EQ(confirmed, 599u + 598u);
 }
 
 TEST(RadioExperiment, SameSeedSameReportOtherSeedAnother) {

@@ -25,6 +25,16 @@ std::vector<Vec2> line_layout(std::size_t nodes, double spacing) {
   return positions;
 }
 
+std::vector<Vec2> grid_layout(std::size_t nodes, double spacing) {
+  std::size_t columns = 1;
+  while (columns * columns < nodes) ++columns;
+  std::vector<Vec2> positions(nodes);
+  for (std::size_t i = 0; i < nodes; ++i) {
+    positions[i] = {spacing * static_cast<double>(i % columns), spacing * static_cast<double>(i / columns)};
+  }
+  return positions;
+}
+
 std::vector<Vec2> circle_layout(std::size_t nodes, double radius) {
   std::vector<Vec2> positions(nodes);
   for (std::size_t i = 0; i < nodes; ++i) {
@@ -274,7 +284,9 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
   std::vector<std::uint64_t> received_by_all(buffer_count, 0);
   std::vector<std::uint64_t> heard(n, 0);
   std::vector<std::uint64_t> audible(n, 0);  // messages node i could have heard (sent by others)
+  report.messages.reserve(records.size());
   for (const MessageRecord& record : records) {
+    report.messages.push_back({.sender = record.sender, .buffer = record.buffer, .queued = record.queued, .confirmed = record.confirmed});
     if (record.confirmed) confirmation[record.buffer].push_back(static_cast<double>((*record.confirmed - record.queued).count()));
     if (record.heard_by_all) {
       ++received_by_all[record.buffer];

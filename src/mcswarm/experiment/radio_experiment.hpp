@@ -40,6 +40,9 @@ namespace mcswarm {
 
 /// Node i at (i * spacing, 0): a line along x starting at the origin.
 std::vector<Vec2> line_layout(std::size_t nodes, double spacing);
+/// Node i at ((i mod c) * spacing, (i div c) * spacing) with c = ceil(sqrt(N)) columns: a square
+/// grid filled row by row from the origin (10 nodes: rows of 4, 4 and 2).
+std::vector<Vec2> grid_layout(std::size_t nodes, double spacing);
 /// Node i at radius * (cos(2 pi i / N), sin(2 pi i / N)): evenly spaced on a circle round the origin.
 std::vector<Vec2> circle_layout(std::size_t nodes, double radius);
 /// One node per line "x,y" (metres). Blank lines, lines starting with '#' and a first line "x,y"
@@ -98,6 +101,15 @@ struct NodeReport {
   double received_fraction = 0.0;  ///< the other nodes' messages it received at least once, per message
 };
 
+/// One message of the run, for analyses that need more than the summaries (e.g. whole latency
+/// distributions): who queued it in which buffer when, and when the sender removed it as confirmed.
+struct RadioMessage {
+  std::uint16_t sender = 0;
+  std::uint8_t buffer = 0;
+  Tick queued{};
+  std::optional<Tick> confirmed{};  ///< nullopt: expired, flushed or still queued at the end
+};
+
 struct RadioExperimentReport {
   std::string link_description;    ///< e.g. "paper (pdr_max 0.95, d0 0.5 m, k 0.25 /m)"
   std::string mac_name;
@@ -111,6 +123,7 @@ struct RadioExperimentReport {
   std::uint64_t switches_to_lo = 0;
   MacCounters totals;              ///< summed over the nodes
   std::uint64_t collisions = 0;    ///< receiver-ticks lost to two frames at once (see SlotMedium)
+  std::vector<RadioMessage> messages;  ///< every accepted message, in queueing order
 };
 
 /// Runs the experiment (validates the config first).
