@@ -50,4 +50,17 @@ double predicted_deadline_miss(std::span<const double> peer_distances, const Lin
   return deadline_miss(std::span<const double>(q.data(), peer_distances.size()), settings);
 }
 
+double no_backlog_miss(const NodeModel& node, std::size_t buffer, std::int64_t deadline) {
+  node.validate();
+  const ArrivalStream& stream = node.arrivals[buffer];
+  if (stream.saturated) fail("a saturated buffer has no deadline to meet");
+  const std::vector<double> q = node.ack_probabilities();
+  const DeadlinePrediction settings{.deadline = Ticks(deadline), .table_length = node.table_length,
+                                    .target_acks = node.buffers[buffer].target_acks};
+  const std::vector<std::int64_t> waits = node.waits(buffer);
+  double sum = 0.0;
+  for (const std::int64_t wait : waits) sum += deadline_miss_after_wait(q, settings, wait);
+  return sum / static_cast<double>(waits.size());
+}
+
 }  // namespace mcswarm::analysis

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <span>
 
+#include "mcswarm/analysis/node_model.hpp"
 #include "mcswarm/core/tick.hpp"
 #include "mcswarm/radio/link_model.hpp"
 
@@ -47,5 +48,11 @@ double deadline_miss(std::span<const double> ack_probabilities, const DeadlinePr
 /// distance d (links symmetric). 1 if there are fewer peers than target acks. At most 64 peers.
 double predicted_deadline_miss(std::span<const double> peer_distances, const LinkModel& link,
                                const DeadlinePrediction& settings = {});
+
+/// The same for buffer `buffer` of a node with periodic traffic, averaged over the waits of its
+/// messages in one arrival cycle. For the first buffer this is a lower bound on the exact miss
+/// probability (a message can only be later than w + L T, never earlier), which makes it a safe
+/// bracket for searches (boundary_search.hpp).
+double no_backlog_miss(const NodeModel& node, std::size_t buffer, std::int64_t deadline);
 
 }  // namespace mcswarm::analysis

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <limits>
 #include <optional>
-#include <numeric>
 
 #include "mcswarm/analysis/attempt_distribution.hpp"
 #include "mcswarm/core/error.hpp"
@@ -29,19 +28,15 @@ std::size_t own_slot_of(const SlotTable& table, std::size_t node) {
 // (at least 1) the attempts a message gets in HI before it expires, w its wait for the first own slot.
 double mean_attempts_before_expiry(const NodeModel& model, std::size_t b, const std::vector<double>& q) {
   const AttemptDistribution attempts(q, model.buffers[b].target_acks);
-  const ArrivalStream& stream = model.arrivals[b];
   const auto length = static_cast<std::int64_t>(model.table_length);
   const std::int64_t ttl = model.buffers[b].ttl->count();
-  const std::int64_t messages = length / std::gcd(length, stream.period);  // one cycle of waits
+  const std::vector<std::int64_t> waits = model.waits(b);
   double sum = 0.0;
-  for (std::int64_t i = 0; i < messages; ++i) {
-    const std::int64_t queued = stream.queue_tick(i);
-    const std::int64_t since_slot = ((queued - static_cast<std::int64_t>(model.own_slot) - 1) % length + length) % length;
-    const std::int64_t wait = length - since_slot;
+  for (const std::int64_t wait : waits) {
     const std::int64_t m = std::max<std::int64_t>(1, (ttl - wait + length - 1) / length);
     for (std::int64_t r = 0; r < m; ++r) sum += attempts.survival(static_cast<std::uint32_t>(r));
   }
-  return sum / static_cast<double>(messages);
+  return sum / static_cast<double>(waits.size());
 }
 
 // The first buffer (in priority order) at which the cumulative HI-mode demand, in transmissions

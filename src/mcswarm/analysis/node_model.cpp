@@ -1,5 +1,7 @@
 #include "mcswarm/analysis/node_model.hpp"
 
+#include <numeric>
+
 #include "mcswarm/analysis/node_statistics.hpp"
 #include "mcswarm/core/error.hpp"
 
@@ -9,6 +11,21 @@ ArrivalStream ArrivalStream::periodic(std::int64_t period, std::size_t node, std
   if (period < 1) fail("a buffer's period must be >= 1 tick, not {}", period);
   const auto offset = static_cast<std::int64_t>(node) * period / static_cast<std::int64_t>(nodes);
   return {.saturated = false, .first_tick = 1 + offset, .period = period};
+}
+
+std::int64_t NodeModel::wait_after(std::int64_t queued) const {
+  const auto length = static_cast<std::int64_t>(table_length);
+  const std::int64_t since_slot = ((queued - static_cast<std::int64_t>(own_slot) - 1) % length + length) % length;
+  return length - since_slot;
+}
+
+std::vector<std::int64_t> NodeModel::waits(std::size_t buffer) const {
+  const ArrivalStream& stream = arrivals[buffer];
+  if (stream.saturated) fail("a saturated buffer has no waits");
+  const auto length = static_cast<std::int64_t>(table_length);
+  std::vector<std::int64_t> result;
+  for (std::int64_t i = 0; i < length / std::gcd(length, stream.period); ++i) result.push_back(wait_after(stream.queue_tick(i)));
+  return result;
 }
 
 std::vector<double> NodeModel::ack_probabilities() const {

@@ -67,6 +67,11 @@ struct NodeModel {
   [[nodiscard]] std::int64_t own_slot_tick(std::int64_t k) const {
     return static_cast<std::int64_t>(own_slot) + 1 + k * static_cast<std::int64_t>(table_length);
   }
+  /// Ticks from a message queued at tick `queued` to the node's first own slot after it, 1..L.
+  [[nodiscard]] std::int64_t wait_after(std::int64_t queued) const;
+  /// The waits of the messages of periodic buffer `buffer` over one cycle of the pattern (they
+  /// repeat every L / gcd(L, P) messages).
+  [[nodiscard]] std::vector<std::int64_t> waits(std::size_t buffer) const;
   /// Per peer: the probability q_i = to_peer[i] * from_peer[i] that it acknowledges a transmission.
   [[nodiscard]] std::vector<double> ack_probabilities() const;
   /// Throws Error if the model is inconsistent (sizes, probabilities, too many buffers).

@@ -1,0 +1,75 @@
+#include "mcswarm/analysis/simulation_comparison.hpp"
+
+#include <cmath>
+
+#include "mcswarm/core/error.hpp"
+
+namespace mcswarm::analysis {
+
+double ks_tolerance(std::size_t samples) {
+  // sqrt(ln(2 / 0.001) / 2) = 1.94948..., a constant so that no logarithm is taken here.
+  return samples == 0 ? 1.0 : 1.9495 / std::sqrt(static_cast<double>(samples));
+}
+
+double ks_distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double total_a = 0.0, total_b = 0.0;
+  for (const double x : a) total_a += x;
+  for (const double x : b) total_b += x;
+  if (!(total_a > 0.0) || !(total_b > 0.0)) return 1.0;
+  double ca = 0.0, cb = 0.0, worst = 0.0;
+  for (std::size_t l = 0; l < std::max(a.size(), b.size()); ++l) {
+    if (l < a.size()) ca += a[l];
+    if (l < b.size()) cb += b[l];
+    const double d = ca / total_a - cb / total_b;
+    worst = std::max(worst, d < 0.0 ? -d : d);
+  }
+  return worst;
+}
+
+Comparison compare(const NetworkAnalysis& analysis, const Observation& observation, const std::vector<std::int64_t>& deadlines) {
+  const std::size_t nodes = analysis.nodes.size();
+  const std::size_t buffers = analysis.buffers.size();
+  if (deadlines.size() != buffers) fail("one deadline per buffer is needed");
+  if (observation.hi_fraction.size() != nodes) fail("one observed HI fraction per node is needed");
+  Comparison result;
+  for (std::size_t b = 0; b < buffers; ++b) {
+    BufferComparison c;
+    c.deadline = deadlines[b];
+    c.predicted_miss = analysis.buffers[b].miss_probability(c.deadline);
+    for (const NodeAnalysis& node : analysis.nodes) {
+      if (node.backlogged[b] || node.statistics.buffers[b].saturated) continue;
+      const std::vector<double>& pmf = node.statistics.buffers[b].latency;
+      if (c.predicted.size() < pmf.size()) c.predicted.resize(pmf.size(), 0.0);
+      for (std::size_t l = 0; l < pmf.size(); ++l) c.predicted[l] += pmf[l];
+    }
+    std::size_t missed = 0;
+    for (const ObservedMessage& m : observation.messages) {
+      if (m.buffer != b || m.queued < observation.first_tick || m.queued > observation.last_tick) continue;
+      ++c.offered;
+      const bool in_time = m.confirmed && *m.confirmed - m.queued <= c.deadline;
+      missed += in_time ? 0 : 1;
+      const NodeAnalysis& node = analysis.nodes[m.sender];
+      if (!m.confirmed || node.backlogged[b] || node.statistics.buffers[b].saturated) continue;
+      const auto l = static_cast<std::size_t>(*m.confirmed - m.queued);
+      if (c.observed.size() <= l) c.observed.resize(l + 1, 0.0);
+      c.observed[l] += 1.0;
+      ++c.compared;
+    }
+    // Refused messages never enter the message list: they count as misses at the observed rate.
+    const double refused = b < observation.refused.size() ? observation.refused[b] : 0.0;
+    const double accepted_miss = c.offered == 0 ? 0.0 : static_cast<double>(missed) / static_cast<double>(c.offered);
+    c.observed_miss = refused + (1.0 - refused) * accepted_miss;
+    c.ks_distance = ks_distance(c.predicted, c.observed);
+    c.ks_tolerance = ks_tolerance(c.compared);
+    result.buffers.push_back(std::move(c));
+  }
+  for (std::size_t j = 0; j < nodes; ++j) {
+    result.predicted_node_hi.push_back(analysis.nodes[j].statistics.hi_fraction);
+    result.observed_node_hi.push_back(observation.hi_fraction[j]);
+    result.observed_hi_fraction += observation.hi_fraction[j] / static_cast<double>(nodes);
+  }
+  result.predicted_hi_fraction = analysis.hi_fraction;
+  return result;
+}
+
+}  // namespace mcswarm::analysis
