@@ -114,9 +114,18 @@ NodeAnalysis analyse_node(NodeModel model, const AnalysisOptions& options) {
   for (const bool b : node.backlogged) backlogged = backlogged || b;
 
   if (!options.force_approximation) {
-    node.chain = solve_steady_state(model, options.chain);
+    ChainOptions chain = options.chain;
+    // Saturated buffers keep the node busy for ever: hold the LO slack (see ChainOptions) far
+    // above anything a switch can come back from in practice, and say so if it mattered.
+    if (any_saturated && !chain.slack_cap) chain.slack_cap = model.threshold_a + 100.0;
+    node.chain = solve_steady_state(model, chain);
     if (node.chain.converged) {
       node.method = backlogged ? SolutionMethod::kExactBacklogged : SolutionMethod::kExact;
+      if (node.chain.capped_per_round > 0.0) {
+        node.method = SolutionMethod::kApproximation;
+        node.note = fmt::format("the LO slack reached its cap of {} (mass {:.3g} per round): the HI figures are upper bounds",
+                                *chain.slack_cap, node.chain.capped_per_round);
+      }
       node.statistics = node.chain.statistics;
       return node;
     }

@@ -187,6 +187,7 @@ struct Accumulator {
   std::vector<double> expired, flushed, refused, offered;
   double hi = 0.0, to_hi = 0.0, to_lo = 0.0, idle = 0.0, failed = 0.0;
   double truncated_max = 0.0;
+  double capped_max = 0.0;
 
   void add_latency(std::size_t b, std::int64_t ticks, double w) {
     MCSWARM_ASSERT(ticks >= 0, "a message is confirmed after it was queued");
@@ -346,8 +347,10 @@ class ChainStepper {
     next_.clear();
     double truncated = 0.0;
     const double mass = current_.total();
+    double capped = 0.0;
     const auto keep = [&](const ChainState& state, double w) {
-      const ChainState c = canonical(state);
+      ChainState c = canonical(state);
+      if (hold_slack(c)) capped += w;
       if (c.fits()) {
         next_.add(pack(c), w);
       } else {
@@ -417,9 +420,15 @@ class ChainStepper {
       }
     });
     std::swap(current_, next_);
-    if (acc != nullptr) acc->truncated_max = std::max(acc->truncated_max, truncated);
+    if (acc != nullptr) {
+      acc->truncated_max = std::max(acc->truncated_max, truncated);
+      acc->capped_max = std::max(acc->capped_max, capped);
+    }
     peak_states_ = std::max(peak_states_, current_.size());
   }
+
+  /// Replaces the distribution by `map`.
+  void replace(const StateMap& map) { current_ = map; }
 
   /// Replaces the distribution by `p` over the states of `basis` (zero entries are left out).
   void replace(const StateBasis& basis, const std::vector<double>& p) {
@@ -430,6 +439,8 @@ class ChainStepper {
   }
 
   [[nodiscard]] const StateMap& current() const { return current_; }
+  /// Rounds after which the LO slack can be back in the same lattice class.
+  [[nodiscard]] std::uint32_t lattice_period() const { return lumping_.enabled ? lumping_.busy_step : 1; }
   [[nodiscard]] std::size_t peak_states() const { return peak_states_; }
   [[nodiscard]] const NodeModel& model() const { return model_; }
 
@@ -472,6 +483,17 @@ class ChainStepper {
       s.queued[c] = 0;
       s.sent[c] = 0;
     }
+  }
+
+  // Holds a LO state's slack at options_.slack_cap by reducing busy; true if it did.
+  bool hold_slack(ChainState& s) const {
+    if (!options_.slack_cap || s.hi || !(model_.threshold_b > 0.0)) return false;
+    const double slack = model_.threshold_a + model_.threshold_b * static_cast<double>(s.busy) - static_cast<double>(s.failed);
+    if (!(slack > *options_.slack_cap)) return false;
+    const double busy = (*options_.slack_cap - model_.threshold_a + static_cast<double>(s.failed)) / model_.threshold_b;
+    s.busy = busy > 0.0 ? static_cast<std::uint32_t>(busy) : 0;
+    s = canonical(s);
+    return true;
   }
 
   // HI never compares the counters (HI -> LO resets them); LO merges equal slacks.
@@ -543,7 +565,14 @@ NodeStatistics statistics_of(const NodeModel& model, const Accumulator& acc, std
 ChainResult solve_steady_state(const NodeModel& model, const ChainOptions& options) {
   ChainStepper stepper(model, options);
   ChainResult result;
-  const std::optional<std::int64_t> cycle = cycle_rounds(model, options.max_cycle_rounds);
+  // The LO slack moves on a lattice of step 1 / busy_step and changes at every transmission, so a
+  // node that never idles can alternate between lattice classes from round to round: the state
+  // is compared after whole multiples of busy_step arrival cycles.
+  const std::optional<std::int64_t> cycle = [&]() -> std::optional<std::int64_t> {
+    const auto rounds = cycle_rounds(model, options.max_cycle_rounds);
+    if (!rounds) return std::nullopt;
+    return *rounds * static_cast<std::int64_t>(stepper.lattice_period());
+  }();
   if (!cycle) {
     result.failure = fmt::format("the arrival pattern repeats only after more than {} rounds", options.max_cycle_rounds);
     return result;
@@ -559,15 +588,20 @@ ChainResult solve_steady_state(const NodeModel& model, const ChainOptions& optio
   }
   stepper.start(initial);
 
-  // Power iteration over whole cycles, accelerated by reduced rank extrapolation every
-  // kExtrapolationWindow cycles. Convergence is always judged on a plain cycle: the distribution
-  // must come back to itself within the tolerance, scaled by the observed contraction per cycle
-  // (an L1 change d with contraction c leaves the distribution within about d / (1 - c) of the
-  // fixed point).
-  constexpr std::size_t kExtrapolationWindow = 12;
+  // Power iteration over whole cycles, accelerated by reduced rank extrapolation every `window`
+  // cycles. An extrapolation is kept only if the cycle after it changes the distribution less
+  // than the cycle before it did; otherwise (as when mass is still travelling, which no linear
+  // extrapolation captures) the distribution goes back to where it was and extrapolations become
+  // half as frequent. Convergence is always judged on a plain cycle: the distribution must come
+  // back to itself within the tolerance, scaled by the observed contraction per cycle (an L1
+  // change d with contraction c leaves the distribution within about d / (1 - c) of the fixed
+  // point).
+  std::size_t window = 12;
   const std::size_t buffers = model.buffers.size();
   StateBasis basis;
   std::vector<std::vector<double>> iterates{basis.vector_of(stepper.current())};
+  std::optional<StateMap> before_extrapolation;
+  double change_before_extrapolation = 0.0;
   double contraction = 0.0;
   double previous_change = -1.0;  // of the previous plain cycle; < 0 right after an extrapolation
   std::int64_t k = 0;
@@ -592,8 +626,21 @@ ChainResult solve_steady_state(const NodeModel& model, const ChainOptions& optio
       break;
     }
     result.change = l1_distance(stepper.current(), snapshot);
+    if (before_extrapolation) {
+      const bool worse = !(result.change < change_before_extrapolation);
+      if (worse) {
+        // Back to the distribution before the extrapolation (same phase: a whole cycle later).
+        stepper.replace(*before_extrapolation);
+        window *= 2;
+        before_extrapolation.reset();
+        iterates.assign(1, basis.vector_of(stepper.current()));
+        continue;
+      }
+      before_extrapolation.reset();
+    }
     result.statistics = statistics_of(model, cycle_sums, *cycle);
     result.truncated_per_round = cycle_sums.truncated_max;
+    result.capped_per_round = cycle_sums.capped_max;
     const bool measured = previous_change >= 0.0;  // a contraction needs two plain cycles in a row
     if (measured && result.change > 0.0) {
       const double ratio = previous_change > 0.0 ? result.change / previous_change : 1.0;
@@ -605,8 +652,12 @@ ChainResult solve_steady_state(const NodeModel& model, const ChainOptions& optio
       break;
     }
     iterates.push_back(basis.vector_of(stepper.current()));
-    if (iterates.size() == kExtrapolationWindow + 2) {
-      if (const auto extrapolated = reduced_rank_extrapolation(iterates)) stepper.replace(basis, *extrapolated);
+    if (iterates.size() >= window + 2) {
+      if (const auto extrapolated = reduced_rank_extrapolation(iterates)) {
+        before_extrapolation = stepper.current();
+        change_before_extrapolation = result.change;
+        stepper.replace(basis, *extrapolated);
+      }
       iterates.assign(1, basis.vector_of(stepper.current()));
       previous_change = -1.0;
       contraction = 0.0;

@@ -36,6 +36,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "mcswarm/analysis/node_model.hpp"
@@ -50,6 +51,11 @@ struct ChainOptions {
   std::int64_t max_rounds = 100000;     ///< give up after this many rounds without convergence
   double max_state_steps = 1e8;         ///< give up after this much work (states x rounds)
   std::int64_t max_cycle_rounds = 20000;  ///< give up if the arrival pattern repeats less often
+  /// If set, the slack a + b busy - failed of LO states is held at most at this value (busy is
+  /// reduced). Only needed when the node never idles (saturated traffic): otherwise a LO node
+  /// whose failure share stays below b drifts to ever larger slacks and has no steady state.
+  /// Holding the slack lower can only make a switch more likely; the mass held is reported.
+  std::optional<double> slack_cap;
 };
 
 struct ChainResult {
@@ -60,6 +66,7 @@ struct ChainResult {
   std::int64_t cycle_rounds = 0;    ///< C, the period of the arrival pattern in rounds
   double change = 0.0;              ///< L1 change over the last cycle
   double truncated_per_round = 0.0; ///< largest mass dropped in one round of the reported cycle
+  double capped_per_round = 0.0;    ///< largest mass whose slack was held at the cap in one round
   std::size_t peak_states = 0;      ///< largest number of states held at once
 };
 
