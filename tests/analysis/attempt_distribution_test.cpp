@@ -96,6 +96,20 @@ TEST(AttemptDistribution, SmallTailsKeepTheirRelativePrecision) {
   EXPECT_NEAR(t.hazard(12), 1.0 - (1.0 - q), 1e-9);  // P(T = 13 | T > 12) -> q
 }
 
+TEST(AttemptDistribution, TheHazardIsConstantFromWhereItSaysSo) {
+  // One pair: geometric, the hazard is q from the first transmission on.
+  EXPECT_LE(AttemptDistribution({0.64}, 1).constant_hazard_from(), 1u);
+  // Nine peers at different q: the hazard climbs towards the smallest q (the last peer to ack)
+  // and settles; the chain holds a head's count there (protocol_chain.cpp).
+  const AttemptDistribution t({0.2, 0.3, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99}, 9);
+  const std::uint32_t from = t.constant_hazard_from();
+  EXPECT_GT(from, 10u);
+  const double settled = t.hazard(from);
+  for (std::uint32_t r = from; r < from + 200; ++r) EXPECT_NEAR(t.hazard(r), settled, 1e-11 * settled) << r;
+  EXPECT_GT(std::abs(t.hazard(from - 1) - settled), 1e-12 * settled);
+  EXPECT_NEAR(settled, 0.2, 1e-9);
+}
+
 TEST(AttemptDistribution, AMissingPeerMeansNeverConfirmed) {
   const AttemptDistribution t({0.9, 0.0, 0.8}, 3);
   EXPECT_TRUE(t.never_confirmed());

@@ -92,6 +92,15 @@ AttemptDistribution::AttemptDistribution(std::vector<double> ack_probabilities, 
     if (next.unconfirmed < kNegligibleSurvival) break;
   }
   for (const double s : survival_) mean_ += s;
+  for (std::size_t r = pmf_.size() - 1; r > 0; --r) {
+    const double h = hazard(static_cast<std::uint32_t>(r));
+    const double before = hazard(static_cast<std::uint32_t>(r - 1));
+    const double change = h > before ? h - before : before - h;
+    if (change > 1e-12 * h) {
+      constant_hazard_from_ = static_cast<std::uint32_t>(r);
+      break;
+    }
+  }
   const double last_hazard = hazard(static_cast<std::uint32_t>(pmf_.size()));
   mean_ += survival_.back() * (1.0 - last_hazard) / last_hazard;  // geometric tail beyond the table
 }

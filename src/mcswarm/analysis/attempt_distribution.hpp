@@ -58,6 +58,9 @@ class AttemptDistribution {
   [[nodiscard]] std::uint32_t target_acks() const { return target_acks_; }
   /// The number of tabulated transmissions (survival(r) for r < size is exact).
   [[nodiscard]] std::uint32_t tabulated() const { return static_cast<std::uint32_t>(survival_.size()); }
+  /// The smallest r from which on the hazard changes by less than 1e-12 of itself (over the
+  /// table, and by construction beyond it): a head sent r or more times can be treated alike.
+  [[nodiscard]] std::uint32_t constant_hazard_from() const { return constant_hazard_from_; }
 
  private:
   std::vector<double> ack_probabilities_;
@@ -66,6 +69,7 @@ class AttemptDistribution {
   std::vector<double> survival_;  // survival_[r] = P(T > r)
   std::vector<double> pmf_;       // pmf_[r] = P(T = r + 1)
   double mean_ = 0.0;
+  std::uint32_t constant_hazard_from_ = 0;
 };
 
 }  // namespace mcswarm::analysis

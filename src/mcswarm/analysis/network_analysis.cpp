@@ -113,49 +113,58 @@ NodeAnalysis analyse_node(NodeModel model, const AnalysisOptions& options) {
   bool backlogged = false;
   for (const bool b : node.backlogged) backlogged = backlogged || b;
 
-  if (!options.force_approximation) {
-    ChainOptions chain = options.chain;
-    // Saturated buffers keep the node busy for ever: hold the LO slack (see ChainOptions) far
-    // above anything a switch can come back from in practice, and say so if it mattered.
-    if (any_saturated && !chain.slack_cap) chain.slack_cap = model.threshold_a + 100.0;
-    node.chain = solve_steady_state(model, chain);
-    if (node.chain.converged) {
-      node.method = backlogged ? SolutionMethod::kExactBacklogged : SolutionMethod::kExact;
-      if (node.chain.capped_per_round > 0.0) {
-        node.method = SolutionMethod::kApproximation;
-        node.note = fmt::format("the LO slack reached its cap of {} (mass {:.3g} per round): the HI figures are upper bounds",
-                                *chain.slack_cap, node.chain.capped_per_round);
-      }
-      node.statistics = node.chain.statistics;
-      return node;
+  ChainOptions chain = options.chain;
+  // Saturated buffers keep the node busy for ever: hold the LO slack (see ChainOptions) far
+  // above anything a switch can come back from in practice, and say so if it mattered.
+  if (any_saturated && !chain.slack_cap) chain.slack_cap = model.threshold_a + 100.0;
+  const auto use_chain = [&](SolutionMethod method, std::string note) {
+    node.method = method;
+    node.note = std::move(note);
+    if (node.chain.capped_per_round > 0.0) {
+      node.method = SolutionMethod::kApproximation;
+      node.note += fmt::format("{}the LO slack reached its cap of {} (mass {:.3g} per round): the HI figures are upper bounds",
+                               node.note.empty() ? "" : "; ", *chain.slack_cap, node.chain.capped_per_round);
     }
-  }
-  node.method = SolutionMethod::kApproximation;
-  const std::string why = options.force_approximation ? std::string("approximation requested") : node.chain.failure;
-  if (backlogged || any_saturated) {
-    // Backlogged buffers leave no busy period to isolate: keep the chain's last cycle.
-    node.note = fmt::format("chain: {}; statistics of its last cycle", why);
+    if (node.chain.lumped_per_round > 0.0) {
+      node.method = SolutionMethod::kApproximation;
+      node.note += fmt::format("{}heads sent 4095 times held there before their hazard settled (mass {:.3g} per round)",
+                               node.note.empty() ? "" : "; ", node.chain.lumped_per_round);
+    }
     node.statistics = node.chain.statistics;
     return node;
-  }
-  if (heavy && !options.force_approximation) {
-    // Too heavy for the chain: if even HI probably cannot keep up, the limit in which the
-    // overloaded buffers are always backlogged is the better picture than isolated busy periods.
-    if (const auto overload = hi_overload(model, q, per_round, node.mean_attempts, false)) {
-      const std::vector<ArrivalStream> original = model.arrivals;
-      const std::string names = backlog_from(model, node, overload->buffer);
-      node.chain = solve_steady_state(model, options.chain);
-      if (node.chain.converged) {
-        node.note = fmt::format("{}; about {:.3g} transmissions per round needed in HI: solved with {} always backlogged",
-                                why, overload->demand, names);
-        node.statistics = node.chain.statistics;
-        return node;
+  };
+  if (!options.force_approximation) {
+    node.chain = solve_steady_state(model, chain);
+    if (node.chain.converged) return use_chain(backlogged ? SolutionMethod::kExactBacklogged : SolutionMethod::kExact, node.note);
+    const std::string why = node.chain.failure;
+    if (heavy && !backlogged) {
+      // Too heavy for the chain. If even HI probably cannot keep up (the estimate of the HI
+      // demand reaches one transmission per round), the limit in which the overloaded buffers
+      // are always backlogged is the better picture.
+      if (const auto overload = hi_overload(model, q, per_round, node.mean_attempts, false)) {
+        const std::vector<ArrivalStream> original = model.arrivals;
+        const ChainResult unbacklogged = node.chain;
+        const std::string names = backlog_from(model, node, overload->buffer);
+        node.chain = solve_steady_state(model, chain);
+        if (node.chain.converged) {
+          return use_chain(SolutionMethod::kApproximation,
+                           fmt::format("{}; about {:.3g} transmissions per round needed in HI: solved with {} always backlogged",
+                                       why, overload->demand, names));
+        }
+        node.backlogged.assign(buffers, false);
+        model.arrivals = original;
+        node.chain = unbacklogged;
       }
-      node.backlogged.assign(buffers, false);
-      model.arrivals = original;
     }
+    if (node.chain.rounds >= node.chain.cycle_rounds && node.chain.cycle_rounds > 0) {
+      // The chain ran for a long time from an empty node: its last cycle is the best estimate.
+      return use_chain(SolutionMethod::kApproximation, fmt::format("chain: {}; statistics of its last cycle", why));
+    }
+    node.note = why;
   }
-  node.note = fmt::format("no-backlog approximation ({})", why);
+  node.method = SolutionMethod::kApproximation;
+  if (backlogged || any_saturated) fail("the analysis of node {} failed: {}", model.own_slot, node.note);
+  node.note = fmt::format("no-backlog approximation ({})", options.force_approximation ? "requested" : node.note);
   node.chain = solve_isolated_groups(model, options.chain);
   if (!node.chain.converged) fail("the analysis of node {} failed: {}", model.own_slot, node.chain.failure);
   node.statistics = node.chain.statistics;

@@ -188,6 +188,7 @@ struct Accumulator {
   double hi = 0.0, to_hi = 0.0, to_lo = 0.0, idle = 0.0, failed = 0.0;
   double truncated_max = 0.0;
   double capped_max = 0.0;
+  double lumped_max = 0.0;
 
   void add_latency(std::size_t b, std::int64_t ticks, double w) {
     MCSWARM_ASSERT(ticks >= 0, "a message is confirmed after it was queued");
@@ -317,7 +318,13 @@ class ChainStepper {
       : model_(model), options_(options), lumping_(lumping_for(model.threshold_a, model.threshold_b)) {
     model.validate();
     const std::vector<double> q = model.ack_probabilities();
-    for (const BufferSettings& b : model.buffers) attempts_.emplace_back(q, b.target_acks);
+    for (const BufferSettings& b : model.buffers) {
+      attempts_.emplace_back(q, b.target_acks);
+      // A head sent this often has the hazard of every later transmission (to 1e-12): its count
+      // stops there, which is exact to that precision and keeps long heads from spreading out.
+      sent_cap_.push_back(std::min<std::uint32_t>(std::max<std::uint32_t>(attempts_.back().constant_hazard_from(), 1), kCountMax));
+      lumped_.push_back(attempts_.back().constant_hazard_from() > kCountMax);
+    }
   }
 
   void start(const ChainState& initial) {
@@ -348,6 +355,7 @@ class ChainStepper {
     double truncated = 0.0;
     const double mass = current_.total();
     double capped = 0.0;
+    double lumped = 0.0;
     const auto keep = [&](const ChainState& state, double w) {
       ChainState c = canonical(state);
       if (hold_slack(c)) capped += w;
@@ -397,7 +405,11 @@ class ChainStepper {
       if (h < 1.0) {  // still unconfirmed at t_next
         ChainState bad = s;
         const double wf = w * (1.0 - h);
-        ++bad.sent[b];
+        if (bad.sent[b] < sent_cap_[b]) {
+          ++bad.sent[b];
+        } else if (lumped_[b]) {
+          lumped += wf;  // the count is held where the hazard has not quite settled
+        }
         if (acc != nullptr) acc->failed += wf;
         if (!bad.hi) {
           ++bad.failed;
@@ -423,6 +435,7 @@ class ChainStepper {
     if (acc != nullptr) {
       acc->truncated_max = std::max(acc->truncated_max, truncated);
       acc->capped_max = std::max(acc->capped_max, capped);
+      acc->lumped_max = std::max(acc->lumped_max, lumped);
     }
     peak_states_ = std::max(peak_states_, current_.size());
   }
@@ -514,6 +527,8 @@ class ChainStepper {
   ChainOptions options_;
   SlackLumping lumping_;
   std::vector<AttemptDistribution> attempts_;
+  std::vector<std::uint32_t> sent_cap_;  // per buffer: the head transmission count is held here
+  std::vector<bool> lumped_;             // per buffer: ... before its hazard is constant
   StateMap current_;
   StateMap next_;
   std::size_t peak_states_ = 0;
@@ -641,6 +656,7 @@ ChainResult solve_steady_state(const NodeModel& model, const ChainOptions& optio
     result.statistics = statistics_of(model, cycle_sums, *cycle);
     result.truncated_per_round = cycle_sums.truncated_max;
     result.capped_per_round = cycle_sums.capped_max;
+    result.lumped_per_round = cycle_sums.lumped_max;
     const bool measured = previous_change >= 0.0;  // a contraction needs two plain cycles in a row
     if (measured && result.change > 0.0) {
       const double ratio = previous_change > 0.0 ? result.change / previous_change : 1.0;

@@ -23,9 +23,12 @@
 // sent if it is at least its TTL old (in HI, or always with ExpiryPolicy::kAlways).
 //
 // The arrivals repeat every C = lcm(L, periods) / L rounds, so the chain is periodic. It is
-// iterated from an empty node until the distribution at the start of a cycle changes by less than
-// `tolerance` (L1) from one cycle to the next; the statistics of that last cycle are the periodic
-// steady state. States below `prune` are dropped each round and the dropped mass is reported.
+// iterated from an empty node, cycle by cycle (C times the period of the slack lattice, 2 for
+// b = 1/2, since a node that never idles alternates between lattice classes), accelerated by
+// reduced rank extrapolation that is kept only when it helps, until the L1 change d over a plain
+// cycle satisfies d < tolerance (1 - c), c the observed contraction per cycle; the statistics of
+// that cycle are the periodic steady state. States below `prune` are dropped each round and the
+// dropped mass is reported.
 //
 // The no-backlog approximation (solve_isolated_groups) runs the same steps for every group of
 // messages queued in the same tick as if the node were idle, empty and in LO when they arrive,
@@ -46,7 +49,7 @@ namespace mcswarm::analysis {
 
 struct ChainOptions {
   double prune = 1e-15;                 ///< states below this probability are dropped
-  double tolerance = 1e-9;              ///< L1 distance to the steady state, estimated (see solve_steady_state)
+  double tolerance = 1e-8;              ///< L1 distance to the steady state, estimated (see solve_steady_state)
   std::size_t max_states = 300000;      ///< give up (not manageable) beyond this many states
   std::int64_t max_rounds = 100000;     ///< give up after this many rounds without convergence
   double max_state_steps = 1e8;         ///< give up after this much work (states x rounds)
@@ -67,6 +70,9 @@ struct ChainResult {
   double change = 0.0;              ///< L1 change over the last cycle
   double truncated_per_round = 0.0; ///< largest mass dropped in one round of the reported cycle
   double capped_per_round = 0.0;    ///< largest mass whose slack was held at the cap in one round
+  /// Largest mass per round whose head transmission count was held at 4095 while its hazard was
+  /// still changing by more than 1e-12 (normally the count is held only where it no longer does).
+  double lumped_per_round = 0.0;
   std::size_t peak_states = 0;      ///< largest number of states held at once
 };
 
