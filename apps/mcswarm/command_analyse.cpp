@@ -64,6 +64,7 @@ struct AnalyseOptions {
   double simulate_s = 0.0;
   double warmup_s = 60.0;
   std::uint64_t seed = 1;
+  std::uint64_t runs = 1;
 
   CLI::Option* layout_option = nullptr;
   CLI::Option* spacing_option = nullptr;
@@ -79,6 +80,7 @@ struct Setup {
   std::vector<BufferTraffic> traffic;
   std::vector<Vec2> positions;
 
+  [[nodiscard]] std::size_t table_length() const { return mac.slot_table.empty() ? nodes : mac.slot_table.length; }
   [[nodiscard]] NetworkModel network() const {
     return {.pdr = DeliveryMatrix::from_positions(positions, link), .mac = mac, .traffic = traffic};
   }
@@ -260,8 +262,8 @@ void print_analysis(const Setup& setup, const NetworkAnalysis& a, const AnalyseO
     }
     fmt::print("{}{}\n", line, n.note.empty() ? "" : "  (" + n.note + ")");
   }
-  const double per_second = a.switches_to_hi_per_round * static_cast<double>(kTicksPerSecond) /
-                            static_cast<double>(setup.mac.slot_table.empty() ? setup.nodes : setup.mac.slot_table.length);
+  const double per_second =
+      a.switches_to_hi_per_round * static_cast<double>(kTicksPerSecond) / static_cast<double>(setup.table_length());
   fmt::print("\nNetwork: HI fraction {:.5f} (mean over nodes); {:.6f} switches to HI per node and round ({:.4f} per node and s){}\n",
              a.hi_fraction, a.switches_to_hi_per_round, per_second,
              a.exact ? "" : "; APPROXIMATE at the nodes marked 'approximation'");
@@ -270,9 +272,8 @@ void print_analysis(const Setup& setup, const NetworkAnalysis& a, const AnalyseO
 // --- deterministic bounds ----------------------------------------------------------------------
 
 BoundSettings bound_settings(const Setup& s) {
-  BoundSettings b{.nodes = s.nodes, .table_length = s.mac.slot_table.empty() ? s.nodes : s.mac.slot_table.length,
-                  .buffers = s.mac.buffers, .periods = {}, .wait = Ticks(0)};
-  b.wait = Ticks(static_cast<std::int64_t>(b.table_length));
+  BoundSettings b{.nodes = s.nodes, .table_length = s.table_length(), .buffers = s.mac.buffers, .periods = {},
+                  .wait = Ticks(static_cast<std::int64_t>(s.table_length()))};
   for (const BufferTraffic& t : s.traffic) b.periods.push_back(t.period);
   return b;
 }
@@ -377,52 +378,63 @@ Json simulate(const Setup& s, const NetworkAnalysis& a, const AnalyseOptions& o,
     deadlines.push_back(d < 0 ? std::int64_t{1} << 40 : d);
     longest = std::max(longest, d < 0 ? 0 : d);
   }
-  const std::int64_t length = static_cast<std::int64_t>(s.mac.slot_table.empty() ? s.nodes : s.mac.slot_table.length);
+  const auto length = static_cast<std::int64_t>(s.table_length());
   if (warmup.count() < 0 || duration.count() <= warmup.count() + longest + length) {
     fail("--simulate {} s is too short for --warmup {} s and a deadline of {} ticks", o.simulate_s, o.warmup_s, longest);
   }
-  const Observation observed = observe_radio_experiment(radio_config(s, duration, o.seed), warmup, Ticks(longest + length));
-  const Comparison c = compare(a, observed, deadlines);
+  std::vector<Observation> runs;
+  for (std::uint64_t run = 0; run < o.runs; ++run) {
+    runs.push_back(observe_radio_experiment(radio_config(s, duration, o.seed + run), warmup, Ticks(longest + length)));
+  }
+  const RunsComparison c = compare_runs(a, runs, deadlines);
+  const auto with_error = [&](const Estimate& e, int digits) {
+    return o.runs < 2 ? fmt::format("{:.{}f}", e.mean, digits) : fmt::format("{:.{}f} +- {:.{}f}", e.mean, digits, e.standard_error, digits);
+  };
   if (print) {
-    fmt::print("\nAgainst the simulated protocol (the radio experiment, same network: {} s, seed {}, messages queued after {} s;\n"
-               "KS: distance between the analytic and simulated latency CDFs of the confirmed messages of the nodes with\n"
-               "a steady state, tolerance 1.95 / sqrt(messages), 99.9% for independent messages):\n",
-               o.simulate_s, o.seed, o.warmup_s);
-    fmt::print("  {:<10} {:>9} {:>9} {:>10} {:>12} {:>12}\n", "buffer", "messages", "KS", "tolerance", "miss analysed",
-               "miss simul.");
-    for (std::size_t b = 0; b < c.buffers.size(); ++b) {
-      const BufferComparison& x = c.buffers[b];
+    fmt::print("\nAgainst the simulated protocol (the radio experiment on the same network: {} run(s) of {} s, seeds {}..{}, messages\n"
+               "queued after {} s; KS: distance between the analytic and simulated latency CDFs of the confirmed messages of\n"
+               "the nodes with a steady state, all runs together; tolerance 1.95 / sqrt(messages), 99.9% for independent\n"
+               "messages; +-: standard error over the runs):\n",
+               o.runs, o.simulate_s, o.seed, o.seed + o.runs - 1, o.warmup_s);
+    fmt::print("  {:<10} {:>9} {:>9} {:>10} {:>12} {:>22}\n", "buffer", "messages", "KS", "tolerance", "miss analysed",
+               "miss simulated");
+    for (std::size_t b = 0; b < c.pooled.buffers.size(); ++b) {
+      const BufferComparison& x = c.pooled.buffers[b];
       const bool has_deadline = deadline_of(o, s.mac.buffers[b]) >= 0;
-      fmt::print("  {:<10} {:>9} {:>9.4f} {:>10.4f} {:>12} {:>12}\n", s.mac.buffers[b].name, x.compared, x.ks_distance,
+      fmt::print("  {:<10} {:>9} {:>9.4f} {:>10.4f} {:>12} {:>22}\n", s.mac.buffers[b].name, x.compared, x.ks_distance,
                  x.ks_tolerance, has_deadline ? probability_text(x.predicted_miss) : "-",
-                 has_deadline ? probability_text(x.observed_miss) : "-");
+                 has_deadline ? with_error(c.observed_miss[b], 5) : "-");
     }
-    fmt::print("  HI fraction: analysed {:.5f}, simulated {:.5f}; per node (analysed/simulated):", c.predicted_hi_fraction,
-               c.observed_hi_fraction);
-    for (std::size_t j = 0; j < s.nodes; ++j) fmt::print(" {:.4f}/{:.4f}", c.predicted_node_hi[j], c.observed_node_hi[j]);
+    fmt::print("  HI fraction: analysed {:.5f}, simulated {}; per node (analysed/simulated):", c.pooled.predicted_hi_fraction,
+               with_error(c.observed_hi_fraction, 5));
+    for (std::size_t j = 0; j < s.nodes; ++j) fmt::print(" {:.4f}/{:.4f}", c.pooled.predicted_node_hi[j], c.observed_node_hi[j].mean);
     fmt::print("\n");
   }
+  const auto estimate_json = [](const Estimate& e) { return Json{{"mean", e.mean}, {"standard_error", e.standard_error}}; };
   Json buffers = Json::array();
-  for (std::size_t b = 0; b < c.buffers.size(); ++b) {
-    const BufferComparison& x = c.buffers[b];
+  for (std::size_t b = 0; b < c.pooled.buffers.size(); ++b) {
+    const BufferComparison& x = c.pooled.buffers[b];
     buffers.push_back({{"name", s.mac.buffers[b].name},
                        {"messages", x.compared},
                        {"ks_distance", x.ks_distance},
                        {"ks_tolerance", x.ks_tolerance},
                        {"offered", x.offered},
                        {"predicted_miss", x.predicted_miss},
-                       {"observed_miss", x.observed_miss},
+                       {"observed_miss", estimate_json(c.observed_miss[b])},
                        {"predicted_latency", x.predicted},
                        {"observed_latency_counts", x.observed}});
   }
+  Json node_hi = Json::array();
+  for (const Estimate& e : c.observed_node_hi) node_hi.push_back(estimate_json(e));
   return {{"duration_s", o.simulate_s},
           {"warmup_s", o.warmup_s},
           {"seed", o.seed},
+          {"runs", o.runs},
           {"buffers", std::move(buffers)},
-          {"predicted_hi_fraction", c.predicted_hi_fraction},
-          {"observed_hi_fraction", c.observed_hi_fraction},
-          {"predicted_node_hi", c.predicted_node_hi},
-          {"observed_node_hi", c.observed_node_hi}};
+          {"predicted_hi_fraction", c.pooled.predicted_hi_fraction},
+          {"observed_hi_fraction", estimate_json(c.observed_hi_fraction)},
+          {"predicted_node_hi", c.pooled.predicted_node_hi},
+          {"observed_node_hi", std::move(node_hi)}};
 }
 
 // --- --find ------------------------------------------------------------------------------------
@@ -605,7 +617,13 @@ void add_analyse_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber)
       ->group(simulation_group);
-  command->add_option("--seed", o->seed, "--simulate: seed of the link draws")->capture_default_str()->group(simulation_group);
+  command->add_option("--seed", o->seed, "--simulate: seed of the link draws (of the first run)")
+      ->capture_default_str()
+      ->group(simulation_group);
+  command->add_option("--runs", o->runs, "--simulate: independent runs, seeds --seed, --seed + 1, ...")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000))
+      ->group(simulation_group);
   command->callback([o] { run_analyse(*o); });
 }
 

@@ -91,10 +91,10 @@ TEST(AnalyseCli, FindMaxKIsTheWeakestRadioThatMeetsTheDeadline) {
 }
 
 TEST(AnalyseCli, SimulateComparesWithTheRadioExperiment) {
-  const auto result = run_mcswarm({"analyse", "--spacing", "0.4", "--k", "0.25", "--simulate", "300", "--warmup", "30"});
+  const auto result = run_mcswarm({"analyse", "--spacing", "0.4", "--k", "0.25", "--simulate", "300", "--warmup", "30", "--runs", "2"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_THAT(result.out, HasSubstr("Against the simulated protocol (the radio experiment, same network: 300 s, seed 1"));
-  EXPECT_THAT(result.out, ::testing::ContainsRegex("position +[0-9]+ +0\\.0[0-9]+ +0\\.0[0-9]+"));
+  EXPECT_THAT(result.out, HasSubstr("Against the simulated protocol (the radio experiment on the same network: 2 run(s) of 300 s, seeds 1..2"));
+  EXPECT_THAT(result.out, ::testing::ContainsRegex("position +[0-9]+ +0\\.0[0-9]+ +0\\.0[0-9]+ +0\\.0[0-9]+ +0\\.0[0-9]+ \\+- 0\\.0"));
   EXPECT_THAT(result.out, HasSubstr("HI fraction: analysed"));
 }
 

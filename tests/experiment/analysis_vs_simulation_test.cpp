@@ -38,19 +38,6 @@ struct Point {
   double spacing;
 };
 
-struct Spread {
-  double mean = 0.0;
-  double se = 0.0;
-};
-
-Spread spread_of(const std::vector<double>& x) {
-  double sum = 0.0, squares = 0.0;
-  for (const double v : x) sum += v;
-  const double mean = sum / static_cast<double>(x.size());
-  for (const double v : x) squares += (v - mean) * (v - mean);
-  return {mean, std::sqrt(squares / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()))};
-}
-
 void check(const Point& point) {
   SCOPED_TRACE(point.name);
   RadioExperimentConfig config;
@@ -65,36 +52,25 @@ void check(const Point& point) {
   ASSERT_TRUE(analysis.exact);
 
   const std::vector<std::int64_t> deadlines = {80, 1 << 30};
-  Observation pooled;
-  std::vector<double> hi, miss;
-  std::size_t offered = 0;
+  std::vector<Observation> runs;
   for (int run = 0; run < kRuns; ++run) {
     config.seed = 100 + static_cast<std::uint64_t>(run);
-    Observation one = observe_radio_experiment(config, seconds_to_ticks(60), Ticks(90));
-    const Comparison c = compare(analysis, one, deadlines);
-    hi.push_back(c.observed_hi_fraction);
-    miss.push_back(c.buffers[0].observed_miss);
-    offered += c.buffers[0].offered;
-    // Pool the messages: each run's window is the same, so the queue ticks may repeat.
-    pooled.first_tick = one.first_tick;
-    pooled.last_tick = one.last_tick;
-    pooled.messages.insert(pooled.messages.end(), one.messages.begin(), one.messages.end());
-    pooled.hi_fraction = one.hi_fraction;
-    pooled.refused = one.refused;
+    runs.push_back(observe_radio_experiment(config, seconds_to_ticks(60), Ticks(90)));
   }
-  const Comparison all = compare(analysis, pooled, deadlines);
+  const RunsComparison all = compare_runs(analysis, runs, deadlines);
   for (std::size_t b = 0; b < 2; ++b) {
-    const BufferComparison& x = all.buffers[b];
+    const BufferComparison& x = all.pooled.buffers[b];
     EXPECT_GT(x.compared, 20000u) << b;
     EXPECT_LE(x.ks_distance, 2.0 * x.ks_tolerance) << "buffer " << b << ": KS " << x.ks_distance << " with " << x.compared << " messages";
   }
   const double p = analysis.buffers[0].miss_probability(80);
-  const Spread m = spread_of(miss);
-  const double miss_se = std::max(m.se, std::sqrt(p * (1.0 - p) / static_cast<double>(offered)));
+  const Estimate m = all.observed_miss[0];
+  const double offered = static_cast<double>(all.pooled.buffers[0].offered);
+  const double miss_se = std::max(m.standard_error, std::sqrt(p * (1.0 - p) / offered));
   EXPECT_LE(std::abs(p - m.mean), kStudent * miss_se) << "position miss: analysis " << p << ", simulation " << m.mean << " +- " << miss_se;
-  const Spread h = spread_of(hi);
-  EXPECT_LE(std::abs(analysis.hi_fraction - h.mean), kStudent * h.se + 1e-6)
-      << "HI fraction: analysis " << analysis.hi_fraction << ", simulation " << h.mean << " +- " << h.se;
+  const Estimate h = all.observed_hi_fraction;
+  EXPECT_LE(std::abs(analysis.hi_fraction - h.mean), kStudent * h.standard_error + 1e-6)
+      << "HI fraction: analysis " << analysis.hi_fraction << ", simulation " << h.mean << " +- " << h.standard_error;
 }
 
 TEST(AnalysisVsSimulation, LineAtAQuarterAndFortyCentimetres) { check({"line k=1/4 0.4 m", false, 0.25, 0.4}); }

@@ -72,4 +72,45 @@ Comparison compare(const NetworkAnalysis& analysis, const Observation& observati
   return result;
 }
 
+Estimate estimate(const std::vector<double>& per_run) {
+  Estimate e;
+  if (per_run.empty()) return e;
+  for (const double x : per_run) e.mean += x;
+  e.mean /= static_cast<double>(per_run.size());
+  if (per_run.size() < 2) return e;
+  double squares = 0.0;
+  for (const double x : per_run) squares += (x - e.mean) * (x - e.mean);
+  const auto n = static_cast<double>(per_run.size());
+  e.standard_error = std::sqrt(squares / (n - 1.0) / n);
+  return e;
+}
+
+RunsComparison compare_runs(const NetworkAnalysis& analysis, const std::vector<Observation>& runs,
+                            const std::vector<std::int64_t>& deadlines) {
+  if (runs.empty()) fail("no runs to compare with");
+  RunsComparison result;
+  result.runs = runs.size();
+  Observation pooled = runs.front();
+  pooled.messages.clear();
+  std::vector<std::vector<double>> miss(deadlines.size());
+  std::vector<double> hi;
+  std::vector<std::vector<double>> node_hi(analysis.nodes.size());
+  for (const Observation& run : runs) {
+    if (run.first_tick != pooled.first_tick || run.last_tick != pooled.last_tick) fail("the runs must share their windows");
+    const Comparison one = compare(analysis, run, deadlines);
+    for (std::size_t b = 0; b < deadlines.size(); ++b) miss[b].push_back(one.buffers[b].observed_miss);
+    hi.push_back(one.observed_hi_fraction);
+    for (std::size_t j = 0; j < node_hi.size(); ++j) node_hi[j].push_back(one.observed_node_hi[j]);
+    pooled.messages.insert(pooled.messages.end(), run.messages.begin(), run.messages.end());
+  }
+  for (const auto& m : miss) result.observed_miss.push_back(estimate(m));
+  result.observed_hi_fraction = estimate(hi);
+  for (std::size_t j = 0; j < node_hi.size(); ++j) {
+    result.observed_node_hi.push_back(estimate(node_hi[j]));
+    pooled.hi_fraction[j] = result.observed_node_hi.back().mean;
+  }
+  result.pooled = compare(analysis, pooled, deadlines);
+  return result;
+}
+
 }  // namespace mcswarm::analysis

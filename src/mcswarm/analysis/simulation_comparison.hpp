@@ -70,4 +70,24 @@ struct Comparison {
 /// `deadlines`: per buffer, in ticks.
 Comparison compare(const NetworkAnalysis& analysis, const Observation& observation, const std::vector<std::int64_t>& deadlines);
 
+/// The mean of a figure over independent runs and its standard error s / sqrt(runs) (0 for one run).
+struct Estimate {
+  double mean = 0.0;
+  double standard_error = 0.0;
+};
+Estimate estimate(const std::vector<double>& per_run);
+
+/// Several independent runs of the same network (same windows, different seeds): the latency
+/// distributions compared on all runs' messages together, the miss ratios and HI fractions as
+/// estimates over the runs.
+struct RunsComparison {
+  Comparison pooled;                    ///< every run's messages in one sample (its HI figures: the mean)
+  std::vector<Estimate> observed_miss;  ///< per buffer
+  Estimate observed_hi_fraction;
+  std::vector<Estimate> observed_node_hi;
+  std::size_t runs = 0;
+};
+RunsComparison compare_runs(const NetworkAnalysis& analysis, const std::vector<Observation>& runs,
+                            const std::vector<std::int64_t>& deadlines);
+
 }  // namespace mcswarm::analysis
