@@ -1,6 +1,6 @@
 # mcswarm: a deterministic simulator of Pi-Puck swarms on a mixed-criticality TDMA radio.
 #
-# The library is built module by module (core <- world <- robot <- radio <- app <- sim <- experiment,
+# The library is built module by module (core <- world <- robot <- radio <- app <- sim <- trace <- experiment,
 # see docs/architecture.md). Each module is an object library with its own test executable, so a
 # module and its tests build without the modules above it; libmcswarm.a bundles all of them for the
 # programs and benchmarks.
@@ -26,6 +26,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
 
 include(cmake/mcswarm_options.cmake)
 include(cmake/mcswarm_modules.cmake)
@@ -35,6 +36,12 @@ add_subdirectory(examples)
 if(MCSWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The Python module `mcswarm` (python/, docs/python.md): on when Debian's python3 and pybind11 are
+# found, so that the normal build and `make test` include it.
+include(cmake/mcswarm_python.cmake)
+if(MCSWARM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(MCSWARM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -17,7 +17,7 @@ using namespace mcswarm::analysis;
 
 void BM_PredictedDeadlineMiss(benchmark::State& state) {
   const std::vector<double> distances = {0.4, 0.7, 1.1, 1.3, 1.8, 2.2, 2.9, 3.4, 4.1};
-  const LinkModel link = PaperLinkModel::with_k(0.5);
+  const PaperLinkModel link = PaperLinkModel::with_k(0.5);
   for (auto _ : state) benchmark::DoNotOptimize(predicted_deadline_miss(distances, link));
 }
 BENCHMARK(BM_PredictedDeadlineMiss);

@@ -1,6 +1,7 @@
 #include "mcswarm/analysis/deadline_prediction.hpp"
 
 #include <array>
+#include <type_traits>
 
 #include "mcswarm/analysis/attempt_distribution.hpp"
 #include "mcswarm/core/error.hpp"
@@ -39,12 +40,28 @@ double deadline_miss(std::span<const double> ack_probabilities, const DeadlinePr
   return sum / static_cast<double>(length);
 }
 
-double predicted_deadline_miss(std::span<const double> peer_distances, const LinkModel& link,
+DistanceLaw distance_law(const LinkModel& link) {
+  return std::visit(
+      [&link](const auto& model) -> DistanceLaw {
+        if constexpr (std::is_constructible_v<DistanceLaw, decltype(model)>) {
+          return model;
+        } else {
+          fail("the deadline prediction needs a link model whose PDR depends on the distance only, not '{}'", link.name());
+        }
+      },
+      link.alternative());
+}
+
+double delivery_probability(const DistanceLaw& law, double metres) {
+  return std::visit([metres](const auto& model) { return model.delivery_probability(metres); }, law);
+}
+
+double predicted_deadline_miss(std::span<const double> peer_distances, const DistanceLaw& link,
                                const DeadlinePrediction& settings) {
   if (peer_distances.size() > 64) fail("at most 64 peers, not {}", peer_distances.size());
   std::array<double, 64> q{};
   for (std::size_t i = 0; i < peer_distances.size(); ++i) {
-    const double p = link.delivery_probability(peer_distances[i]);
+    const double p = delivery_probability(link, peer_distances[i]);
     q[i] = p * p;
   }
   return deadline_miss(std::span<const double>(q.data(), peer_distances.size()), settings);

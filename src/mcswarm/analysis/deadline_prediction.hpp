@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <variant>
 
 #include "mcswarm/analysis/node_model.hpp"
 #include "mcswarm/core/tick.hpp"
@@ -44,9 +45,20 @@ double deadline_miss_after_wait(std::span<const double> ack_probabilities, const
 /// P(miss) averaged over waits 1..L (a message queued at a uniformly random tick).
 double deadline_miss(std::span<const double> ack_probabilities, const DeadlinePrediction& settings);
 
+/// The built-in link models whose PDR depends on the distance only (link_model.hpp), as a plain
+/// value that a cohesion policy can hold.
+using DistanceLaw = std::variant<PaperLinkModel, PerfectLink, UnitDiscLink>;
+
+/// The distance law of `link`; an Error for a model that is not one (a custom model), since the
+/// prediction needs PDR(d).
+DistanceLaw distance_law(const LinkModel& link);
+
+/// PDR(metres) of the law.
+double delivery_probability(const DistanceLaw& law, double metres);
+
 /// The same from the distances (m) to the peers, with PDR(d)^2 the ack probability of a peer at
 /// distance d (links symmetric). 1 if there are fewer peers than target acks. At most 64 peers.
-double predicted_deadline_miss(std::span<const double> peer_distances, const LinkModel& link,
+double predicted_deadline_miss(std::span<const double> peer_distances, const DistanceLaw& link,
                                const DeadlinePrediction& settings = {});
 
 /// The same for buffer `buffer` of a node with periodic traffic, averaged over the waits of its

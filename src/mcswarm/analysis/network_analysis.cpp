@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "mcswarm/analysis/attempt_distribution.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/radio/link_channel.hpp"
 
 namespace mcswarm::analysis {
 namespace {
@@ -174,10 +176,15 @@ NodeAnalysis analyse_node(NodeModel model, const AnalysisOptions& options) {
 }  // namespace
 
 DeliveryMatrix DeliveryMatrix::from_positions(std::span<const Vec2> positions, const LinkModel& link) {
+  // Through the model's channel, as the slot medium asks it, so that the PDRs are the very ones a
+  // run draws against (assumption A1 of docs/analysis.md: they do not change over the ticks).
+  const std::unique_ptr<LinkChannel> channel = link.make_channel({.seed = 1, .node_count = positions.size(), .scene = nullptr});
   DeliveryMatrix matrix(positions.size());
+  std::vector<double> row(positions.size());
   for (std::size_t s = 0; s < positions.size(); ++s) {
+    channel->delivery_probabilities(Tick(0), NodeId(static_cast<std::uint16_t>(s)), positions, row);
     for (std::size_t r = 0; r < positions.size(); ++r) {
-      if (r != s) matrix.set(s, r, link.delivery_probability(positions[s], positions[r]));
+      if (r != s) matrix.set(s, r, row[r]);
     }
   }
   return matrix;

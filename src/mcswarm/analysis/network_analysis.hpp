@@ -42,7 +42,8 @@ namespace mcswarm::analysis {
 class DeliveryMatrix {
  public:
   explicit DeliveryMatrix(std::size_t nodes = 0) : nodes_(nodes), pdr_(nodes * nodes, 0.0) {}
-  /// PDR of the link model at each pair's distance.
+  /// The PDR of every pair from the link model's channel at tick 0 (the analysis assumes them
+  /// fixed: exact for the distance-only models, the built-in ones).
   static DeliveryMatrix from_positions(std::span<const Vec2> positions, const LinkModel& link);
 
   [[nodiscard]] std::size_t node_count() const { return nodes_; }
