@@ -117,6 +117,17 @@ TEST(Config, OtherModelsTakeOnlyTheirOwnKeys) {
   EXPECT_DOUBLE_EQ(std::get<UnitDiscLink>(config.link.alternative()).range, 1.5);
 }
 
+TEST(Config, ThePredictivePolicyTakesItsThreshold) {
+  const auto config = parse_config(with_text("[explorer]\ncohesion = \"predictive\"\npredictive_threshold = 0.002\n"));
+  ASSERT_TRUE(std::holds_alternative<PredictiveCohesion>(config.cohesion));
+  EXPECT_EQ(std::get<PredictiveCohesion>(config.cohesion).threshold, 0.002);
+  // Other policies accept and ignore it (one file sweeps over every policy), but it is checked.
+  EXPECT_TRUE(std::holds_alternative<MixedCriticalityCohesion>(
+      parse_config(with_text("[explorer]\ncohesion = \"mixed\"\npredictive_threshold = 0.5\n")).cohesion));
+  EXPECT_EQ(error_of(with_text("[explorer]\ncohesion = \"pc\"\npredictive_threshold = 1.5\n")),
+            "test.toml:3: explorer.predictive_threshold: 1.5 is out of range: must be in [0, 1]");
+}
+
 TEST(Config, InvalidTomlIsReportedWithItsPosition) {
   EXPECT_THAT(error_of(with_text("[experiment\n")), HasSubstr("test.toml:1:"));
 }

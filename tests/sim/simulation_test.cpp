@@ -121,7 +121,7 @@ TEST_P(WholeRunInvariants, HoldEveryTick) {
   EXPECT_GT(simulation.series().back().coverage, 0.2);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryPolicy, WholeRunInvariants, ::testing::Range(0, 4),
+INSTANTIATE_TEST_SUITE_P(EveryPolicy, WholeRunInvariants, ::testing::Range(0, static_cast<int>(kCohesionPolicies.size())),
                          [](const auto& param_info) { return std::string(kCohesionPolicies[static_cast<std::size_t>(param_info.param)].name); });
 
 }  // namespace

@@ -1,8 +1,13 @@
 #include "mcswarm/app/cohesion_policy.hpp"
 
+#include <array>
 #include <cmath>
+#include <span>
 #include <string>
 
+#include "mcswarm/app/exploration_map.hpp"
+#include "mcswarm/app/target_selection.hpp"
+#include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
 
 namespace mcswarm {
@@ -26,6 +31,17 @@ std::optional<double> cohesion_weight(const CohesionPolicy& policy, const Cohesi
       if (context.last_hi && context.now - *context.last_hi < p.window) return p.coefficient;
       return std::nullopt;
     }
+    std::optional<double> operator()(const PredictiveCohesion& p) const {
+      MCSWARM_ASSERT(context.known != nullptr, "the predictive policy needs the robots the robot knows of");
+      std::array<double, KnownRobots::kCapacity> distances{};
+      std::size_t peers = 0;
+      for (const KnownRobot& other : context.known->entries()) {
+        distances[peers++] = std::sqrt(squared_norm(cell_centre(other.current) - context.pose.position));
+      }
+      const double miss = analysis::predicted_deadline_miss(std::span<const double>(distances.data(), peers), p.link, p.prediction);
+      if (miss > p.threshold) return p.coefficient;
+      return std::nullopt;
+    }
     std::optional<double> operator()(const CustomCohesion& p) const {
       const std::optional<double> weight = p.function->weight(context);
       if (weight && !std::isfinite(*weight)) {
@@ -36,6 +52,29 @@ std::optional<double> cohesion_weight(const CohesionPolicy& policy, const Cohesi
     }
   };
   return std::visit(Weight{context}, policy);
+}
+
+CohesionPolicy bind_to_radio(CohesionPolicy policy, const LinkModel& link, const MacSettings& mac, std::size_t node_count) {
+  auto* predictive = std::get_if<PredictiveCohesion>(&policy);
+  if (predictive == nullptr) return policy;
+  const auto* mixed = std::get_if<MixedCriticalitySettings>(&mac);
+  if (mixed == nullptr) fail("explorer.cohesion = \"predictive\" needs radio.mac.protocol = \"mixed-criticality\", not \"{}\"", mac_name(mac));
+  const BufferSettings* position = nullptr;
+  for (const BufferSettings& b : mixed->buffers) {
+    if (b.name == "position") position = &b;
+  }
+  if (position == nullptr || !position->ttl) {
+    fail("explorer.cohesion = \"predictive\" predicts the deadline misses of the buffer 'position', which needs a ttl_ticks in radio.mac.buffers");
+  }
+  try {
+    predictive->link = analysis::distance_law(link);
+  } catch (const Error& e) {
+    fail("explorer.cohesion = \"predictive\": {}", e.what());
+  }
+  predictive->prediction = {.deadline = *position->ttl,
+                            .table_length = mixed->slot_table.empty() ? node_count : mixed->slot_table.length,
+                            .target_acks = position->target_acks};
+  return policy;
 }
 
 CohesionPolicy parse_cohesion_policy(std::string_view name) {

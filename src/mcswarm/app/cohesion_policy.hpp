@@ -10,6 +10,17 @@
 //   half     (hc)  always, d^3, which is 8 (d/2)^3: the paper's "half the centroid distance"
 //   mixed    (mc)  8 d^3 while the node's MAC has been in HI at some tick of the last 300 ticks
 //
+// and mcswarm adds one that looks ahead instead of back (issue 13, docs/analysis.md section 5):
+//
+//   predictive (pc) 8 d^3 while the predicted probability that the robot's position messages miss
+//                   their deadline exceeds a threshold (default 0.01). The prediction is the
+//                   analysis's no-backlog closed form, P(T > r) of the attempt count T for the
+//                   distances to the positions the robot has received (the centres of the cells
+//                   the others last said they were in): about 70 multiplications, no solver. It
+//                   needs what the robot knows of its radio, the link model's law and the position
+//                   buffer's TTL and target acks and the slot table's length, which `bind_to_radio`
+//                   fills in from the run's settings when the swarm is built.
+//
 // A policy is asked at every decision (15 000 to 30 000 times in a 1200 s run of 10 robots), with a
 // CohesionContext: the robot, the tick, its MAC's criticality and counters, the last tick it saw its
 // MAC in HI, its pose and what it knows of the other robots. The built-in policies are a std::variant
@@ -27,11 +38,14 @@
 #include <string_view>
 #include <variant>
 
+#include "mcswarm/analysis/deadline_prediction.hpp"
 #include "mcswarm/core/geometry.hpp"
 #include "mcswarm/core/ids.hpp"
 #include "mcswarm/core/tick.hpp"
 #include "mcswarm/radio/criticality.hpp"
+#include "mcswarm/radio/link_model.hpp"
 #include "mcswarm/radio/mac_counters.hpp"
+#include "mcswarm/radio/mac_protocol.hpp"
 
 namespace mcswarm {
 
@@ -71,11 +85,21 @@ struct MixedCriticalityCohesion {
   Ticks window{300};         ///< active while the last HI tick is less than this old
 };
 
+struct PredictiveCohesion {
+  double coefficient = 8.0;  ///< score points per m^3 while active
+  double threshold = 0.01;   ///< active while the predicted P(miss) of positions exceeds this, in [0, 1)
+  /// The robot's model of its links and of the position messages' deadline (TTL, slot table
+  /// length, target acks): the paper's defaults here, the run's own after `bind_to_radio`.
+  analysis::DistanceLaw link = PaperLinkModel{};
+  analysis::DeadlinePrediction prediction{};
+};
+
 struct CustomCohesion {
   std::shared_ptr<const CohesionFunction> function;
 };
 
-using CohesionPolicy = std::variant<NoCohesion, ConstantCohesion, HalfCohesion, MixedCriticalityCohesion, CustomCohesion>;
+using CohesionPolicy =
+    std::variant<NoCohesion, ConstantCohesion, HalfCohesion, MixedCriticalityCohesion, PredictiveCohesion, CustomCohesion>;
 
 /// The cohesion coefficient (points per m^3) to use in `context`, or nothing when the term is off.
 /// "Off" leaves the term out entirely, which matters while the centroid is undefined (NaN). A custom
@@ -91,7 +115,7 @@ struct CohesionPolicyInfo {
   CohesionPolicy policy;         ///< the policy with its default parameters
 };
 
-inline constexpr std::array<CohesionPolicyInfo, 4> kCohesionPolicies{{
+inline constexpr std::array<CohesionPolicyInfo, 5> kCohesionPolicies{{
     {"none", "nc", "no cohesion term", "-", NoCohesion{}},
     {"constant", "cc", "cohesion always applied: cost 8 d^3, d = distance to the centroid in m", "coefficient = 8 /m^3",
      ConstantCohesion{}},
@@ -99,7 +123,18 @@ inline constexpr std::array<CohesionPolicyInfo, 4> kCohesionPolicies{{
      "coefficient = 1 /m^3", HalfCohesion{}},
     {"mixed", "mc", "cohesion 8 d^3 only while the MAC was in HI within the last window (the paper's method)",
      "coefficient = 8 /m^3, window = 300 ticks", MixedCriticalityCohesion{}},
+    {"predictive", "pc",
+     "cohesion 8 d^3 while the predicted probability that positions miss their deadline (from the distances to "
+     "the received positions) exceeds a threshold (docs/analysis.md)",
+     "coefficient = 8 /m^3, threshold = 0.01", PredictiveCohesion{}},
 }};
+
+/// `policy` with what it must know of the run's radio: for `predictive`, the distance law of
+/// `link` and, from `mac`, the TTL and target acks of the buffer called "position" and the slot
+/// table's length (one slot per node if the table is empty). An Error if the link model is not
+/// distance-only, the MAC is not the mixed-criticality one or it has no position buffer with a TTL.
+/// Other policies are returned unchanged.
+CohesionPolicy bind_to_radio(CohesionPolicy policy, const LinkModel& link, const MacSettings& mac, std::size_t node_count);
 
 /// The policy called `name` (or its alias), with default parameters. Fails listing the valid names.
 CohesionPolicy parse_cohesion_policy(std::string_view name);

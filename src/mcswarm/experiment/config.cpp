@@ -224,6 +224,13 @@ void read_explorer(TomlReader& reader, ExplorerSettings& explorer, CohesionPolic
     Ticks ignored{300};
     read_ticks(reader, "mixed_window_ticks", ignored, NumberRange::closed(1, 1e9));
   }
+  // The same for the predictive policy's threshold (issue 13).
+  if (auto* predictive = std::get_if<PredictiveCohesion>(&cohesion)) {
+    reader.read("predictive_threshold", predictive->threshold, NumberRange::closed(0.0, 1.0));
+  } else {
+    double ignored = 0.01;
+    reader.read("predictive_threshold", ignored, NumberRange::closed(0.0, 1.0));
+  }
   read_separation(reader, explorer.separation);
   reader.read_choice("frontier_distance", explorer.frontier_distance, by_name(kFrontierDistanceNames));
   reader.read_choice("centroid", explorer.centroid, by_name(kCentroidSourceNames));

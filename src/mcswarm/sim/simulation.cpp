@@ -31,7 +31,9 @@ std::unique_ptr<SwarmController> make_controller(const SimulationSpec& spec, con
   const ControllerContext context{.robots = spec.arena.robots, .robot = spec.settings.robot, .mac = mac,
                                   .seed = spec.settings.seed};
   if (spec.settings.controller == nullptr) {
-    return std::make_unique<ExplorerSwarm>(context, spec.settings.explorer, spec.settings.cohesion);
+    return std::make_unique<ExplorerSwarm>(
+        context, spec.settings.explorer,
+        bind_to_radio(spec.settings.cohesion, spec.settings.link, spec.settings.mac, spec.arena.robots.size()));
   }
   std::unique_ptr<SwarmController> controller = spec.settings.controller->make(context);
   if (controller == nullptr) fail("controller '{}' made no controller", spec.settings.controller->name());
