@@ -27,11 +27,22 @@ foreach(module IN LISTS MCSWARM_MODULES)
 endforeach()
 # zlib writes and reads the trace format's gzip sections (docs/trace-format.md).
 target_link_libraries(mcswarm_trace PUBLIC ZLIB::ZLIB)
+# toml++ from Debian's shared library; for fuzzing, header-only, so that its parser is compiled
+# with the fuzzer's coverage and the sanitizers like the rest.
+if(MCSWARM_BUILD_FUZZERS)
+  get_target_property(_toml_includes tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  add_library(mcswarm_toml INTERFACE)
+  target_include_directories(mcswarm_toml SYSTEM INTERFACE ${_toml_includes})
+  target_compile_definitions(mcswarm_toml INTERFACE TOML_HEADER_ONLY=1)
+else()
+  add_library(mcswarm_toml INTERFACE)
+  target_link_libraries(mcswarm_toml INTERFACE tomlplusplus::tomlplusplus)
+endif()
 get_target_property(_experiment_type mcswarm_experiment TYPE)
 if(_experiment_type STREQUAL "INTERFACE_LIBRARY")
-  target_link_libraries(mcswarm_experiment INTERFACE tomlplusplus::tomlplusplus SQLite::SQLite3)
+  target_link_libraries(mcswarm_experiment INTERFACE mcswarm_toml SQLite::SQLite3)
 else()
-  target_link_libraries(mcswarm_experiment PUBLIC tomlplusplus::tomlplusplus SQLite::SQLite3)
+  target_link_libraries(mcswarm_experiment PUBLIC mcswarm_toml SQLite::SQLite3)
 endif()
 
 # libmcswarm: every module in one archive, for the programs and benchmarks.

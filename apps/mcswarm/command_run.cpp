@@ -2,12 +2,14 @@
 // summary, optionally a snapshot of one robot's map and a trace of the whole run.
 #include <fmt/format.h>
 
-#include <fstream>
+#include <cmath>
+#include <limits>
 #include <memory>
 
 #include "command.hpp"
 #include "config_options.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/experiment/run.hpp"
 #include "mcswarm/sim/map_picture.hpp"
 #include "mcswarm/world/svg.hpp"
@@ -22,16 +24,14 @@ struct CommandOptions {
   std::optional<double> snapshot_s;
   std::string snapshot_svg;
   std::string snapshot_csv;
-  std::size_t robot = 0;
+  std::int64_t robot = 0;
   bool quiet = false;
 };
 
 void write_series_csv(const std::string& path, const std::vector<SecondSample>& series) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) fail("cannot write --out file '{}'", path);
-  out << metric_csv_header() << '\n';
-  for (const SecondSample& sample : series) out << metric_csv_fields(sample) << '\n';
-  if (!out) fail("error while writing --out file '{}'", path);
+  std::string text = metric_csv_header() + '\n';
+  for (const SecondSample& sample : series) text += metric_csv_fields(sample) + '\n';
+  write_file_atomically(path, text, "--out file");
 }
 
 void take_snapshot(const CommandOptions& options, const Simulation& simulation) {
@@ -65,27 +65,40 @@ void print_summary(const ExperimentConfig& config, const Simulation& simulation)
              summary.messages_confirmed, summary.messages_expired);
 }
 
-void run_command(const CommandOptions& options) {
-  const ConfigSource source = options.config.source();
-  const ExperimentConfig config = parse_config(source);
+// Every flag checked and every output path prepared before the run starts, so that a long run
+// never ends in an error that was known at its start.
+void check_options(const CommandOptions& options, const ExperimentConfig& config) {
   const bool snapshot = !options.snapshot_svg.empty() || !options.snapshot_csv.empty();
   if (snapshot != options.snapshot_s.has_value()) {
     fail("--snapshot T needs --svg FILE or --map-csv FILE, and they need --snapshot T");
   }
-  if (options.robot >= static_cast<std::size_t>(config.arena.robot_count)) {  // at least 1 (parse_config)
+  if (options.robot >= config.arena.robot_count) {
     fail("--robot {} does not exist: the run has robots 0..{}", options.robot, config.arena.robot_count - 1);
   }
+  if (options.snapshot_s) {
+    const double t = *options.snapshot_s;
+    const double end = static_cast<double>(config.duration.count()) / kTicksPerSecond;
+    if (!(std::isfinite(t) && t >= 0.0)) fail("--snapshot {}: expected a time in seconds >= 0", t);
+    if (t > end) fail("--snapshot {} is after the end of the run ({} s)", t, end);
+  }
+  if (!options.out_csv.empty()) prepare_output_file(options.out_csv, "--out file");
+  if (!options.snapshot_svg.empty()) prepare_output_file(options.snapshot_svg, "--svg file");
+  if (!options.snapshot_csv.empty()) prepare_output_file(options.snapshot_csv, "--map-csv file");
+  if (!options.trace.empty()) prepare_output_file(options.trace, "--trace file");
+}
+
+void run_command(const CommandOptions& options) {
+  const ConfigSource source = options.config.source();
+  const ExperimentConfig config = parse_config(source);
+  check_options(options, config);
   RunOptions run;
-  if (snapshot) {
+  if (options.snapshot_s) {
     const Tick tick(static_cast<std::int64_t>(std::llround(*options.snapshot_s * kTicksPerSecond)));
-    if (tick.count() > config.duration.count()) {
-      fail("--snapshot {} is after the end of the run ({} s)", *options.snapshot_s, config.duration.count() / kTicksPerSecond);
-    }
     run.observer = [&options, tick](const Simulation& simulation) {
       if (simulation.now() == tick) take_snapshot(options, simulation);
     };
   }
-  if (!options.trace.empty()) run.trace = TraceRequest{.path = options.trace, .config_text = run_config_text(source), .settings = {}};
+  if (!options.trace.empty()) run.trace = TraceRequest{.path = options.trace, .config_text = effective_config_text(source, {}), .settings = {}};
   const Simulation simulation = run_experiment(config, run);
   if (!options.out_csv.empty()) write_series_csv(options.out_csv, simulation.series());
   if (!options.quiet) print_summary(config, simulation);
@@ -103,11 +116,13 @@ void add_run_command(CLI::App& app) {
   command->add_option("--trace", options->trace,
                       "Record the run into a trace file (docs/trace-format.md) to watch with `mcswarm view FILE`");
   command->add_option("--snapshot", options->snapshot_s, "Simulated time T in seconds at which to snapshot a robot's map")
-      ->check(CLI::NonNegativeNumber);
+      ->type_name("T");
   command->add_option("--svg", options->snapshot_svg,
                       "With --snapshot: draw the map (Unknown green, Frontier red, Free grey, Occupied black) over the arena");
   command->add_option("--map-csv", options->snapshot_csv, "With --snapshot: write the map as CSV (cx,cy,status)");
-  command->add_option("--robot", options->robot, "Robot whose map --snapshot shows (0-based)")->capture_default_str();
+  command->add_option("--robot", options->robot, "Robot whose map --snapshot shows (0-based)")
+      ->capture_default_str()
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   command->add_flag("--quiet,-q", options->quiet, "Print no summary");
   command->callback([options] { run_command(*options); });
 }

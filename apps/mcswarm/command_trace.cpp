@@ -51,7 +51,7 @@ void trace_command(const TraceOptions& options) {
   const StoredRunSource stored = load_stored_run(options.database, options.run_id);
   const ExperimentConfig config = parse_config(stored.config, stored.assignments);
   RunOptions run;
-  run.trace = TraceRequest{.path = options.out, .config_text = run_config_text(stored.config, stored.assignments), .settings = {}};
+  run.trace = TraceRequest{.path = options.out, .config_text = effective_config_text(stored.config, stored.assignments), .settings = {}};
   const Simulation simulation = run_experiment(config, run);
   const std::string difference = first_series_difference(stored.series, simulation.series());
   if (!difference.empty()) {

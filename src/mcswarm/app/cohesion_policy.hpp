@@ -27,8 +27,8 @@
 // of small parameter structs, and `cohesion_weight` is the one place that interprets them. A
 // researcher's own policy (C++ or Python) is a CohesionFunction given as `CustomCohesion`; it cannot
 // be chosen by name from a config file, only by code. To add a built-in policy: a struct, an
-// alternative, a branch in `cohesion_weight`, a row in `kCohesionPolicies` and its keys in the
-// config's key table.
+// alternative, a branch in `cohesion_weight`, a row in `kCohesionPolicies` and its keys in
+// experiment/config_keys.cpp (docs/architecture.md, "Adding things").
 #pragma once
 
 #include <array>
@@ -111,22 +111,19 @@ struct CohesionPolicyInfo {
   std::string_view name;         ///< used in configs and on the command line
   std::string_view alias;        ///< the reference's short name, also accepted
   std::string_view description;  ///< one line
-  std::string_view parameters;   ///< the parameters and their defaults, human-readable
-  CohesionPolicy policy;         ///< the policy with its default parameters
+  CohesionPolicy policy;         ///< the policy with its default parameters (config keys: experiment/config_keys.cpp)
 };
 
 inline constexpr std::array<CohesionPolicyInfo, 5> kCohesionPolicies{{
-    {"none", "nc", "no cohesion term", "-", NoCohesion{}},
-    {"constant", "cc", "cohesion always applied: cost 8 d^3, d = distance to the centroid in m", "coefficient = 8 /m^3",
-     ConstantCohesion{}},
-    {"half", "hc", "cohesion always applied at half the centroid distance: cost 8 (d/2)^3 = d^3",
-     "coefficient = 1 /m^3", HalfCohesion{}},
+    {"none", "nc", "no cohesion term", NoCohesion{}},
+    {"constant", "cc", "cohesion always applied: cost 8 d^3, d = distance to the centroid in m", ConstantCohesion{}},
+    {"half", "hc", "cohesion always applied at half the centroid distance: cost 8 (d/2)^3 = d^3", HalfCohesion{}},
     {"mixed", "mc", "cohesion 8 d^3 only while the MAC was in HI within the last window (the paper's method)",
-     "coefficient = 8 /m^3, window = 300 ticks", MixedCriticalityCohesion{}},
+     MixedCriticalityCohesion{}},
     {"predictive", "pc",
      "cohesion 8 d^3 while the predicted probability that positions miss their deadline (from the distances to "
      "the received positions) exceeds a threshold (docs/analysis.md)",
-     "coefficient = 8 /m^3, threshold = 0.01", PredictiveCohesion{}},
+     PredictiveCohesion{}},
 }};
 
 /// `policy` with what it must know of the run's radio: for `predictive`, the distance law of

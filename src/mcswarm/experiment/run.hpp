@@ -25,7 +25,7 @@ namespace mcswarm {
 /// Record the run and write its trace (docs/trace-format.md) when it ends.
 struct TraceRequest {
   std::filesystem::path path;
-  std::string config_text;  ///< what the trace records as the run's config (run_config_text)
+  std::string config_text;  ///< what the trace records as the run's config (effective_config_text)
   TraceSettings settings;
 };
 
@@ -38,10 +38,6 @@ struct RunOptions {
 
 /// Runs `config` to the end of its duration as `options` ask and returns the finished simulation.
 Simulation run_experiment(const ExperimentConfig& config, const RunOptions& options = {});
-
-/// The config a run's trace records: the resolved TOML of `source` with the run's assignments
-/// (a sweep's RunSpec, or none) applied.
-std::string run_config_text(const ConfigSource& source, std::span<const Assignment> assignments = {});
 
 /// The header of a trace of `config` (program version, seed, labels) with `config_text`.
 TraceHeader make_trace_header(const ExperimentConfig& config, std::string config_text);
