@@ -204,6 +204,7 @@ def main():
 
     runs_dir = args.cache
     os.makedirs(runs_dir, exist_ok=True)
+    os.makedirs(args.out, exist_ok=True)
     points, documents = [], {}
     for topology in TOPOLOGIES:
         for k in KS:
