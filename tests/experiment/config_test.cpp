@@ -148,7 +148,7 @@ TEST(Config, IntegersThatDoNotFitAreRefusedNotWrapped) {
 
 TEST(Config, BadChoicesListTheValidOnesAndTheNearest) {
   EXPECT_EQ(error_of(with_text("[explorer]\ncohesion = \"mxied\"\n")),
-            "test.toml:2: explorer.cohesion: 'mxied' is not one of: none, constant, half, mixed (did you mean "
+            "test.toml:2: explorer.cohesion: 'mxied' is not one of: none, constant, half, mixed, predictive (did you mean "
             "'mixed'?) (see `mcswarm list`)");
   EXPECT_EQ(error_of(with_text("[radio.mac]\nexpiry = \"sometimes\"\n")),
             "test.toml:2: radio.mac.expiry: 'sometimes' is not one of: hi-only, always");
@@ -251,6 +251,17 @@ TEST(Config, ErrorsAreBlamedOnWhereTheValueCameFrom) {
   EXPECT_THAT(error_of(builtin_with({"arena.robot_count=1"})),
               StartsWith("<built-in paper.toml> with --set arena.robot_count=1: radio.mac: the mixed-criticality MAC needs "
                          "2..1024 nodes, not 1"));
+}
+
+TEST(Config, ThePredictivePolicyTakesItsThresholdAndCoefficient) {
+  const auto config = parse_config(
+      builtin_with({"explorer.cohesion=predictive", "explorer.predictive_threshold=0.002", "explorer.predictive_coefficient=3"}));
+  ASSERT_TRUE(std::holds_alternative<PredictiveCohesion>(config.cohesion));
+  EXPECT_EQ(std::get<PredictiveCohesion>(config.cohesion).threshold, 0.002);
+  EXPECT_EQ(std::get<PredictiveCohesion>(config.cohesion).coefficient, 3.0);
+  EXPECT_EQ(std::get<PredictiveCohesion>(parse_config(builtin_with({"explorer.cohesion=pc"})).cohesion).threshold, 0.01);
+  EXPECT_THAT(error_of(builtin_with({"explorer.cohesion=predictive", "explorer.predictive_threshold=1.5"})),
+              HasSubstr("explorer.predictive_threshold: 1.5 is out of range: must be in [0, 1]"));
 }
 
 TEST(Config, InvalidTomlIsReportedWithItsPosition) {

@@ -29,6 +29,7 @@ enum class StreamKind : std::uint64_t {
   kGilbertElliott = 6,  ///< bursty links: (link pair, sojourn index)
   kUnicastAck = 7,    ///< medium: the MAC-level ack of a unicast frame, one draw per (tick, sender, receiver)
   kFloodReception = 8,  ///< medium: flood relays, one draw per (tick, initiator, step and receiver)
+  kAnalysisMonteCarlo = 9, ///< analysis/monte_carlo: link draws of the abstract protocol model; index = node
 };
 
 /// SplitMix64's output function: a bijective mix of 64 bits.

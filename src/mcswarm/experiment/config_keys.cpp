@@ -668,6 +668,14 @@ Members<ExperimentConfig> declare_explorer() {
                                                 {"ticks", "mixed: active while the MAC was in HI at some tick of the "
                                                           "last this many ticks"}),
               }),
+              cohesion_alternative<PredictiveCohesion>({
+                  key<PredictiveCohesion>("predictive_coefficient", &PredictiveCohesion::coefficient, real(points),
+                                          {"points/m^3", "predictive: the cohesion coefficient while active"}),
+                  key<PredictiveCohesion>("predictive_threshold", &PredictiveCohesion::threshold,
+                                          real(NumberRange::closed(0.0, 1.0)),
+                                          {"", "predictive: active while the predicted probability that the robot's "
+                                               "position messages miss their TTL exceeds this (docs/analysis.md section 5)"}),
+              }),
           }),
   };
   const Members<E> explorer{

@@ -26,6 +26,16 @@ std::vector<Vec2> line_layout(std::size_t nodes, double spacing) {
   return positions;
 }
 
+std::vector<Vec2> grid_layout(std::size_t nodes, double spacing) {
+  std::size_t columns = 1;
+  while (columns * columns < nodes) ++columns;
+  std::vector<Vec2> positions(nodes);
+  for (std::size_t i = 0; i < nodes; ++i) {
+    positions[i] = {spacing * static_cast<double>(i % columns), spacing * static_cast<double>(i / columns)};
+  }
+  return positions;
+}
+
 std::vector<Vec2> circle_layout(std::size_t nodes, double radius) {
   std::vector<Vec2> positions(nodes);
   for (std::size_t i = 0; i < nodes; ++i) {
@@ -290,6 +300,10 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
   for (std::size_t sender = 0; sender < n; ++sender) {
     for (const MessageRecord& record : tracker.records()[sender]) {
       if (!record.accepted) continue;
+      report.messages.push_back({.sender = static_cast<std::uint16_t>(sender),
+                                 .buffer = record.buffer,
+                                 .queued = record.queued,
+                                 .confirmed = record.confirmed});
       if (record.confirmed) confirmation[record.buffer].push_back(static_cast<double>((*record.confirmed - record.queued).count()));
       if (record.heard_by_all) {
         ++received_by_all[record.buffer];
