@@ -3,18 +3,17 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <ostream>
 #include <string_view>
-#include <system_error>
 #include <variant>
 
 #include "mcswarm/app/traffic_controller.hpp"
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/text_numbers.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
 #include "mcswarm/sim/simulation.hpp"
 
@@ -45,34 +44,6 @@ std::vector<Vec2> circle_layout(std::size_t nodes, double radius) {
   return positions;
 }
 
-namespace {
-
-std::string_view trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  text = trim(text);
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || text.empty() || !std::isfinite(value)) {
-    return std::nullopt;
-  }
-  return value;
-}
-
-std::optional<std::int64_t> parse_integer(std::string_view text) {
-  std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || text.empty()) return std::nullopt;
-  return value;
-}
-
-}  // namespace
-
 TrafficBuffer parse_traffic_buffer(std::string_view spec, std::size_t nodes) {
   std::vector<std::string_view> fields;
   for (std::size_t start = 0;;) {
@@ -93,21 +64,21 @@ TrafficBuffer parse_traffic_buffer(std::string_view spec, std::size_t nodes) {
     fail("--buffer '{}': criticality must be lo or hi, not '{}'", spec, fields[1]);
   }
   if (fields[2] != "never") {
-    const auto ttl = parse_integer(fields[2]);
+    const auto ttl = parse_whole_integer(fields[2]);
     if (!ttl || *ttl < 0) fail("--buffer '{}': TTL must be a number of ticks >= 0 or 'never', not '{}'", spec, fields[2]);
     buffer.settings.ttl = Ticks(*ttl);
   }
   if (fields[3] == "all") {
     buffer.settings.target_acks = static_cast<std::uint32_t>(nodes > 0 ? nodes - 1 : 0);
   } else {
-    const auto acks = parse_integer(fields[3]);
+    const auto acks = parse_whole_integer(fields[3]);
     if (!acks || *acks < 1) fail("--buffer '{}': ACKS must be a number >= 1 or 'all', not '{}'", spec, fields[3]);
     if (static_cast<std::uint64_t>(*acks) >= nodes) {
       fail("--buffer '{}': ACKS {} is more than the {} other nodes could give", spec, *acks, nodes - 1);
     }
     buffer.settings.target_acks = static_cast<std::uint32_t>(*acks);
   }
-  const auto period = parse_integer(fields[4]);
+  const auto period = parse_whole_integer(fields[4]);
   if (!period || *period < 1) fail("--buffer '{}': PERIOD must be a number of ticks >= 1, not '{}'", spec, fields[4]);
   buffer.period = Ticks(*period);
   return buffer;
@@ -120,14 +91,14 @@ std::vector<Vec2> read_positions_csv(const std::filesystem::path& file) {
   std::string line;
   bool first_content_line = true;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
-    const std::string_view text = trim(line);
+    const std::string_view text = trim_blanks(line);
     if (text.empty() || text.front() == '#') continue;
     const bool header = first_content_line && text == "x,y";
     first_content_line = false;
     if (header) continue;
     const auto comma = text.find(',');
-    const std::optional<double> x = comma == std::string_view::npos ? std::nullopt : parse_number(text.substr(0, comma));
-    const std::optional<double> y = comma == std::string_view::npos ? std::nullopt : parse_number(text.substr(comma + 1));
+    const std::optional<double> x = comma == std::string_view::npos ? std::nullopt : parse_finite_number(text.substr(0, comma));
+    const std::optional<double> y = comma == std::string_view::npos ? std::nullopt : parse_finite_number(text.substr(comma + 1));
     if (!x || !y) fail("{}:{}: expected two numbers 'x,y' in metres, got '{}'", file.string(), number, text);
     positions.push_back({*x, *y});
   }

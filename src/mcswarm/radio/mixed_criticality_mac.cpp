@@ -7,6 +7,7 @@
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/radio/buffer_lookup.hpp"
 
 namespace mcswarm {
 
@@ -96,19 +97,10 @@ MixedCriticalityMac::Buffer& MixedCriticalityMac::get(BufferId buffer) {
 }
 
 BufferId MixedCriticalityMac::buffer_id(std::string_view name) const {
-  for (std::size_t i = 0; i < buffers_.size(); ++i) {
-    if (buffers_[i].settings.name == name) return BufferId(static_cast<BufferId::rep_type>(i));
-  }
-  std::string known;
-  for (const Buffer& b : buffers_) known += (known.empty() ? "" : ", ") + b.settings.name;
-  fail("unknown MAC buffer \"{}\" (buffers: {})", name, known);
+  return find_buffer(buffers_, name, [](const Buffer& b) -> const std::string& { return b.settings.name; });
 }
 
-std::size_t MixedCriticalityMac::queued_messages() const {
-  std::size_t total = 0;
-  for (const Buffer& b : buffers_) total += b.queue.size();
-  return total;
-}
+std::size_t MixedCriticalityMac::queued_messages() const { return queued_in(buffers_); }
 
 bool MixedCriticalityMac::queue(BufferId id, const Payload& payload, Tick now) {
   MCSWARM_ASSERT(!payload.empty(), "an empty payload cannot be queued (empty means no-op)");

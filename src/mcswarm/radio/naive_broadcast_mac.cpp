@@ -4,6 +4,7 @@
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/radio/buffer_lookup.hpp"
 
 namespace mcswarm {
 
@@ -29,12 +30,7 @@ NaiveBroadcastMac::NaiveBroadcastMac(NodeId self, std::size_t node_count, const 
 }
 
 BufferId NaiveBroadcastMac::buffer_id(std::string_view name) const {
-  for (std::size_t i = 0; i < names_.size(); ++i) {
-    if (names_[i] == name) return BufferId(static_cast<BufferId::rep_type>(i));
-  }
-  std::string known;
-  for (const std::string& n : names_) known += (known.empty() ? "" : ", ") + n;
-  fail("unknown MAC buffer \"{}\" (buffers: {})", name, known);
+  return find_buffer(names_, name, [](const std::string& n) -> const std::string& { return n; });
 }
 
 std::string_view NaiveBroadcastMac::buffer_name(BufferId buffer) const {

@@ -1,36 +1,15 @@
 #include "mcswarm/radio/trace_link.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <optional>
 #include <sstream>
-#include <system_error>
 
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/text_numbers.hpp"
 
 namespace mcswarm {
-namespace {
-
-std::string_view trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  text = trim(text);
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc{} || end != text.data() + text.size() || !std::isfinite(value)) {
-    return std::nullopt;
-  }
-  return value;
-}
-
-}  // namespace
 
 MeasuredTraceLink MeasuredTraceLink::parse_csv(std::string_view text, std::string_view source) {
   MeasuredTraceLink trace{.source = std::string(source), .points = {}};
@@ -39,7 +18,7 @@ MeasuredTraceLink MeasuredTraceLink::parse_csv(std::string_view text, std::strin
   std::size_t number = 0;
   for (std::size_t start = 0; start <= text.size();) {
     const std::size_t newline = text.find('\n', start);
-    const std::string_view line = trim(text.substr(start, newline == std::string_view::npos ? std::string_view::npos : newline - start));
+    const std::string_view line = trim_blanks(text.substr(start, newline == std::string_view::npos ? std::string_view::npos : newline - start));
     start = newline == std::string_view::npos ? text.size() + 1 : newline + 1;
     ++number;
     if (line.empty() || line.front() == '#') continue;
@@ -47,8 +26,8 @@ MeasuredTraceLink MeasuredTraceLink::parse_csv(std::string_view text, std::strin
     first_content_line = false;
     if (header) continue;
     const auto comma = line.find(',');
-    const std::optional<double> distance = comma == std::string_view::npos ? std::nullopt : parse_number(line.substr(0, comma));
-    const std::optional<double> pdr = comma == std::string_view::npos ? std::nullopt : parse_number(line.substr(comma + 1));
+    const std::optional<double> distance = comma == std::string_view::npos ? std::nullopt : parse_finite_number(line.substr(0, comma));
+    const std::optional<double> pdr = comma == std::string_view::npos ? std::nullopt : parse_finite_number(line.substr(comma + 1));
     if (!distance || !pdr) fail("{}:{}: expected 'distance_m,pdr' (two numbers), got '{}'", source, number, line);
     if (*distance < 0.0) fail("{}:{}: distance {} m is negative", source, number, *distance);
     if (*pdr < 0.0 || *pdr > 1.0) fail("{}:{}: PDR {} is not in [0, 1]", source, number, *pdr);
