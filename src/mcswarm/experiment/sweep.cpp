@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/experiment/toml_reader.hpp"
 
 namespace mcswarm {
 namespace {
@@ -13,27 +14,6 @@ namespace {
 // Far beyond any study (the paper's has 1600 runs), small enough that expanding it cannot exhaust
 // memory; a larger product is almost certainly a typo in a range.
 constexpr std::size_t kMaxRuns = 10'000'000;
-
-bool is_bare_key_char(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-}
-
-// TOML bare keys joined by single dots: "radio.link.k". Quoted keys are not supported because no
-// config parameter needs them.
-bool is_dotted_key(std::string_view key) {
-  bool segment_empty = true;
-  for (const char c : key) {
-    if (c == '.') {
-      if (segment_empty) return false;
-      segment_empty = true;
-    } else if (is_bare_key_char(c)) {
-      segment_empty = false;
-    } else {
-      return false;
-    }
-  }
-  return !segment_empty;
-}
 
 void check_axis(const SweepAxis& axis) {
   if (!is_dotted_key(axis.key))
