@@ -45,14 +45,15 @@ asan_runs() {
   local program=build/asan/apps/mcswarm/mcswarm
   local work
   work=$(mktemp -d)
-  trap 'rm -rf "$work"' RETURN
+  trap 'rm -rf "$work"; trap - RETURN' RETURN
   for policy in none constant half mixed; do
     "$program" run --policy "$policy" --k 0.25 --seed 3 --out "$work/$policy.csv" -q
   done
   "$program" run --policy mc --k 1 --seed 47 --snapshot 95 --svg "$work/map.svg" --map-csv "$work/map.csv" -q
   "$program" run --set radio.link.model=unit-disc --set radio.mac.protocol=naive-broadcast --duration 300 -q
   # Every other link model and protocol, and the predictive policy, for two simulated minutes.
-  "$program" run --set radio.link.model=log-distance --set explorer.cohesion=predictive --duration 120 -q
+  "$program" run --set radio.link.model=log-distance --duration 120 -q
+  "$program" run --set explorer.cohesion=predictive --duration 120 -q
   "$program" run --set radio.link.model=obstacle --set radio.mac.protocol=airtight --duration 120 -q
   "$program" run --set radio.link.model=gilbert-elliott --set radio.mac.protocol=flooding --duration 120 -q
   "$program" run --set radio.link.model=trace --duration 120 --trace "$work/run.trace" -q

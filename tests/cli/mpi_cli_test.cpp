@@ -30,9 +30,20 @@ range = [1, 9]
 )";
 constexpr std::int64_t kRuns = 18;
 
+// Under AddressSanitizer the ranks run without leak detection: OpenMPI 4.1 leaves allocations of
+// its dynamically loaded components behind at MPI_Finalize (LeakSanitizer reports them with
+// unknown frames, so no suppression can name them). Memory errors and undefined behaviour are
+// still fatal.
+#ifdef __SANITIZE_ADDRESS__
+constexpr const char* kRankEnvironment = "env ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
+#else
+constexpr const char* kRankEnvironment = "";
+#endif
+
 std::string mpirun(int ranks, const std::filesystem::path& config, const std::filesystem::path& db,
                    const std::string& more = "") {
-  return std::string(MCSWARM_MPIEXEC) + " -n " + std::to_string(ranks) + " --oversubscribe --allow-run-as-root " +
+  return std::string(kRankEnvironment) + MCSWARM_MPIEXEC + " -n " + std::to_string(ranks) +
+         " --oversubscribe --allow-run-as-root " +
          shell_quote(MCSWARM_CLI_PATH) + " sweep --mpi --jobs 1 --config " + shell_quote(config.string()) + " --db " +
          shell_quote(db.string()) + " " + more;
 }

@@ -6,8 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <fstream>
-#include <regex>
 
 #include "cli_runner.hpp"
 #include "mcswarm/experiment/result_store.hpp"
@@ -44,10 +44,14 @@ std::string sweep_command(const std::filesystem::path& config, const std::filesy
 }
 
 // "N run now" of a sweep's report.
+// (Found without std::regex, which trips a false -Wmaybe-uninitialized of g++ 12 under sanitizers.)
 std::size_t run_now(const std::string& out) {
-  std::smatch match;
-  if (!std::regex_search(out, match, std::regex("([0-9]+) run now"))) return 0;
-  return std::stoul(match[1]);
+  const auto suffix = out.find(" run now");
+  if (suffix == std::string::npos) return 0;
+  auto start = suffix;
+  while (start > 0 && std::isdigit(static_cast<unsigned char>(out[start - 1]))) --start;
+  if (start == suffix) return 0;
+  return std::stoul(out.substr(start, suffix - start));
 }
 
 TEST(SweepCli, ResultsDoNotDependOnJobs) {

@@ -12,13 +12,6 @@
 
 namespace mcswarm {
 
-// cohesion_policy_info looks a policy up by its variant index.
-static_assert([] {
-  for (std::size_t i = 0; i < kCohesionPolicies.size(); ++i)
-    if (kCohesionPolicies[i].policy.index() != i) return false;
-  return true;
-}(), "kCohesionPolicies must list the policies in the order of the CohesionPolicy alternatives");
-
 std::optional<double> cohesion_weight(const CohesionPolicy& policy, const CohesionContext& context) {
   struct Weight {
     const CohesionContext& context;

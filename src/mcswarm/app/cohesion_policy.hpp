@@ -114,7 +114,10 @@ struct CohesionPolicyInfo {
   CohesionPolicy policy;         ///< the policy with its default parameters (config keys: experiment/config_keys.cpp)
 };
 
-inline constexpr std::array<CohesionPolicyInfo, 5> kCohesionPolicies{{
+// constinit rather than constexpr: a constexpr table would need its destructor to be a constant
+// expression, which a variant with CustomCohesion's shared_ptr is not to g++ 12 under UBSan.
+// The order (row i is alternative i) is checked by cohesion_policy_test.
+inline constinit const std::array<CohesionPolicyInfo, 5> kCohesionPolicies{{
     {"none", "nc", "no cohesion term", NoCohesion{}},
     {"constant", "cc", "cohesion always applied: cost 8 d^3, d = distance to the centroid in m", ConstantCohesion{}},
     {"half", "hc", "cohesion always applied at half the centroid distance: cost 8 (d/2)^3 = d^3", HalfCohesion{}},
