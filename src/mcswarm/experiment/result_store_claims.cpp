@@ -56,6 +56,22 @@ std::string machine_id() {
   return boot + "/" + std::string(buffer.data(), static_cast<std::size_t>(length));
 }
 
+// The owners row of a sweep process: who it is and its latest heartbeat (replacing an old row).
+void register_owner(const Database& db, const std::string& owner, const Claimant& me, double heartbeat,
+                    const char* what) {
+  Statement insert(db,
+                   "INSERT OR REPLACE INTO owners (owner, host, machine, pid, process_start, heartbeat) "
+                   "VALUES (?, ?, ?, ?, ?, ?)",
+                   what);
+  insert.bind(1, owner);
+  insert.bind(2, me.host);
+  insert.bind(3, me.machine);
+  insert.bind(4, me.pid);
+  insert.bind(5, me.process_start);
+  insert.bind(6, heartbeat);
+  insert.run();
+}
+
 }  // namespace
 
 Claimant this_process() {
@@ -113,17 +129,7 @@ ClaimSession::ClaimSession(ResultStore& store, std::vector<RunSpec> runs, ClaimO
   const Claimant& me = options_.claimant;
   owner_ = fmt::format("{}:{}:{}:{}", me.host, me.pid, me.process_start, sessions++);
   write_transaction(store_.database(), "joining the store's writers", [&] {
-    Statement insert(store_.database(),
-                     "INSERT OR REPLACE INTO owners (owner, host, machine, pid, process_start, heartbeat) "
-                     "VALUES (?, ?, ?, ?, ?, ?)",
-                     "joining the store's writers");
-    insert.bind(1, owner_);
-    insert.bind(2, me.host);
-    insert.bind(3, me.machine);
-    insert.bind(4, me.pid);
-    insert.bind(5, me.process_start);
-    insert.bind(6, now());
-    insert.run();
+    register_owner(store_.database(), owner_, me, now(), "joining the store's writers");
   });
   heartbeat_ = std::jthread([this](const std::stop_token& stop) { heartbeat_loop(stop); });
 }
@@ -258,18 +264,7 @@ void ClaimSession::heartbeat_loop(const std::stop_token& stop) {
         if (sqlite3_changes(db.get()) == 0) {
           // Another sweep took this one for dead (its heartbeat lapsed); join again. Its claims are
           // gone: the runs in progress may be computed twice, and write_run keeps one copy.
-          const Claimant& me = options_.claimant;
-          Statement insert(db,
-                           "INSERT INTO owners (owner, host, machine, pid, process_start, heartbeat) "
-                           "VALUES (?, ?, ?, ?, ?, ?)",
-                           "joining the store's writers again");
-          insert.bind(1, owner_);
-          insert.bind(2, me.host);
-          insert.bind(3, me.machine);
-          insert.bind(4, me.pid);
-          insert.bind(5, me.process_start);
-          insert.bind(6, now());
-          insert.run();
+          register_owner(db, owner_, options_.claimant, now(), "joining the store's writers again");
         }
       });
     }
