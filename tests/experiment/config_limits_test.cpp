@@ -57,18 +57,30 @@ TEST(ConfigLimits, DeepNestingIsRefusedBeforeTomlSeesIt) {
 }
 
 TEST(ConfigLimits, NestingScannerMeasuresTablesArraysAndKeys) {
-  EXPECT_EQ(toml_nesting("").depth, 0u);
-  EXPECT_EQ(toml_nesting("a = 1\n").depth, 1u);
-  EXPECT_EQ(toml_nesting("[radio.mac]\nexpiry = \"always\"\n").depth, 3u);
-  EXPECT_EQ(toml_nesting("[[radio.mac.buffers]]\nname = \"x\"\n").depth, 5u);
-  EXPECT_EQ(toml_nesting("a.b.c = [[1], [2]]\n").depth, 4u);
-  EXPECT_EQ(toml_nesting("a = {b = {c = 1}}\n").depth, 3u);
-  EXPECT_EQ(toml_nesting("a = \"[[[[.....\"\nb = '{{{{'\nc = \"\"\"\n[[[[\n\"\"\"\n").depth, 1u);
-  EXPECT_EQ(toml_nesting("a = 1\n\n[b.c.d.e]\n").line, 3u);
-  EXPECT_EQ(toml_nesting("x = [\n[\n[\n1]]]\n").depth, 3u);
-  EXPECT_EQ(toml_nesting("x = [{a = [{b = 1}]}]\n").depth, 5u);
+  EXPECT_EQ(scan_toml("").depth, 0u);
+  EXPECT_EQ(scan_toml("a = 1\n").depth, 1u);
+  EXPECT_EQ(scan_toml("[radio.mac]\nexpiry = \"always\"\n").depth, 3u);
+  EXPECT_EQ(scan_toml("[[radio.mac.buffers]]\nname = \"x\"\n").depth, 5u);
+  EXPECT_EQ(scan_toml("a.b.c = [[1], [2]]\n").depth, 4u);
+  EXPECT_EQ(scan_toml("a = {b = {c = 1}}\n").depth, 3u);
+  EXPECT_EQ(scan_toml("a = \"[[[[.....\"\nb = '{{{{'\nc = \"\"\"\n[[[[\n\"\"\"\n").depth, 1u);
+  EXPECT_EQ(scan_toml("a = 1\n\n[b.c.d.e]\n").line, 3u);
+  EXPECT_EQ(scan_toml("x = [\n[\n[\n1]]]\n").depth, 3u);
+  EXPECT_EQ(scan_toml("x = [{a = [{b = 1}]}]\n").depth, 5u);
   // Malformed text is measured too (toml++ then reports the error).
-  EXPECT_LE(toml_nesting("[a.b\nc = \"unterminated\n]]]]}}}\n").depth, 3u);
+  EXPECT_LE(scan_toml("[a.b\nc = \"unterminated\n]]]]}}}\n").depth, 3u);
+}
+
+TEST(ConfigLimits, ScannerFindsTheFirstNonAsciiByteOutsideStringsAndComments) {
+  EXPECT_FALSE(scan_toml("a = \"caf\xC3\xA9\"\nb = 'x\xC3\xA9' # \xC3\xA9\nc = \"\"\"\n\xC3\xA9\n\"\"\"\n").non_ascii);
+  const auto at = scan_toml("a = 1\n[b]\n  caf\xC3\xA9 = 2\n").non_ascii;
+  ASSERT_TRUE(at);
+  EXPECT_EQ(at->line, 3u);
+  EXPECT_EQ(at->column, 6u);
+  const auto after_multiline = scan_toml("a = \"\"\"\nx\ny\"\"\" \xC3\xA9\n").non_ascii;
+  ASSERT_TRUE(after_multiline);
+  EXPECT_EQ(after_multiline->line, 3u);
+  EXPECT_EQ(after_multiline->column, 6u);
 }
 
 TEST(ConfigLimits, OversizedConfigsAreRefused) {

@@ -39,5 +39,18 @@ TEST(FuzzRegression, ASetValueThatIsNotUtf8IsAnErrorNotACrash) {
   EXPECT_THAT(config_harness_error(input), HasSubstr("--set radio.link.model=perf\x85" "ct: perf\x85" "ct is not a TOML value"));
 }
 
+TEST(FuzzRegression, ANonAsciiCharacterInATableHeaderIsASyntaxErrorNotUndefinedBehaviour) {
+  // config harness, crash-ba1b5f78 (UBSan): [radio.mac\uFEBF] reached an unreachable branch of
+  // toml++ 3.3's whitespace test; any character from U+00A1 to U+0499 did too (toml_reader.hpp,
+  // parse_toml). Now refused before toml++ sees it, at its line and column.
+  const std::string input = "[radio.mac\xEF\xBA\xBF]\nprotocol = \"naive-broadcast\"\nrepeats = 2\n";
+  EXPECT_THAT(config_harness_error(input),
+              HasSubstr("fuzz.toml:1:11: invalid TOML: a non-ASCII character outside a quoted string or comment"));
+  EXPECT_THAT(config_harness_error("caf\xC3\xA9 = 1\n"), HasSubstr("fuzz.toml:1:4: invalid TOML: a non-ASCII character"));
+  // In strings and comments they are fine.
+  EXPECT_THAT(config_harness_error("# caf\xC3\xA9\n[explorer]\ncohesion = \"caf\xC3\xA9\"\n"),
+              HasSubstr("explorer.cohesion"));
+}
+
 }  // namespace
 }  // namespace mcswarm

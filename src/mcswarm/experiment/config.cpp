@@ -113,7 +113,7 @@ Assignment parse_scalar_assignment(std::string_view text) {
   const std::string_view value_text = text.substr(equals + 1);
   toml::table parsed;
   try {
-    parsed = toml::parse(fmt::format("value = {}", value_text));
+    parsed = parse_toml(fmt::format("value = {}", value_text));
   } catch (const toml::parse_error&) {
     return {std::move(key), std::string(value_text)};  // a bare word: a string
   }

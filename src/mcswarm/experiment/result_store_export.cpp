@@ -20,6 +20,7 @@
 #include "mcswarm/experiment/config.hpp"
 #include "mcswarm/experiment/result_store.hpp"
 #include "mcswarm/experiment/result_store_internal.hpp"
+#include "mcswarm/experiment/toml_reader.hpp"
 
 namespace mcswarm {
 
@@ -178,7 +179,7 @@ std::size_t ResultStore::export_csv(const std::filesystem::path& dir, const RunF
     run.behaviour_version = static_cast<int>(select.column_int64(4));
     toml::table config;
     try {
-      config = toml::parse(select.column_text(5));
+      config = parse_toml(select.column_text(5));
     } catch (const toml::parse_error& parse_error) {
       fail("{}: run {} has a config that is not valid TOML ({}); the store is damaged", path_.string(), run.run_id,
            parse_error.description());

@@ -119,14 +119,15 @@ bool is_dotted_key(std::string_view key) {
 
 // ---------------------------------------------------------------------------------- the guard
 
-TomlNesting toml_nesting(std::string_view text, std::size_t limit) {
+TomlScan scan_toml(std::string_view text, std::size_t limit) {
   enum class Mode { kLineStart, kHeader, kAfterHeader, kKey, kValue };
   struct Container {
     char kind;          // '[' an array, '{' an inline table
     std::size_t depth;  // nesting of the container itself
   };
-  TomlNesting deepest;
+  TomlScan deepest;
   std::size_t line = 1;
+  std::size_t line_start = 0;  // index of the current line's first byte
   std::vector<Container> stack;
   Mode mode = Mode::kLineStart;
   std::size_t header_depth = 0;  // depth of the table the current [header] opened
@@ -137,7 +138,10 @@ TomlNesting toml_nesting(std::string_view text, std::size_t limit) {
   const std::size_t n = text.size();
 
   const auto reach = [&](std::size_t depth) {
-    if (depth > deepest.depth) deepest = {depth, line};
+    if (depth > deepest.depth) {
+      deepest.depth = depth;
+      deepest.line = line;
+    }
     return depth > limit;
   };
   // Skips a string starting at i (a quote); counts its newlines. Returns the index after it.
@@ -150,9 +154,13 @@ TomlNesting toml_nesting(std::string_view text, std::size_t limit) {
       if (c == '\n') {
         if (!multiline) return i;  // unterminated: let toml++ say so
         ++line;
+        line_start = i + 1;
       } else if (c == '\\' && quote == '"') {
         ++i;
-        if (i < n && text[i] == '\n') ++line;
+        if (i < n && text[i] == '\n') {
+          ++line;
+          line_start = i + 1;
+        }
       } else if (c == quote) {
         if (!multiline) return i + 1;
         if (i + 2 < n && text[i + 1] == quote && text[i + 2] == quote) return i + 3;
@@ -167,6 +175,7 @@ TomlNesting toml_nesting(std::string_view text, std::size_t limit) {
     const char c = text[i];
     if (c == '\n') {
       ++line;
+      line_start = i + 1;
       if (stack.empty() || mode == Mode::kHeader || mode == Mode::kAfterHeader) {
         stack.clear();
         mode = Mode::kLineStart;
@@ -181,6 +190,10 @@ TomlNesting toml_nesting(std::string_view text, std::size_t limit) {
     if (c == '#') {
       while (i < n && text[i] != '\n') ++i;
       continue;
+    }
+    if (static_cast<unsigned char>(c) >= 0x80 && !deepest.non_ascii) {
+      // Outside strings and comments: never valid TOML, and toml++ 3.3 must not see it (above).
+      deepest.non_ascii = TomlScan::Position{line, i - line_start + 1};
     }
     switch (mode) {
       case Mode::kLineStart:
@@ -263,6 +276,16 @@ TomlNesting toml_nesting(std::string_view text, std::size_t limit) {
   return deepest;
 }
 
+toml::table parse_toml(std::string_view text, std::string_view source) {
+  if (const auto at = scan_toml(text, std::numeric_limits<std::size_t>::max()).non_ascii) {
+    throw toml::parse_error("a non-ASCII character outside a quoted string or comment (TOML allows them only there)",
+                            toml::source_position{static_cast<toml::source_index>(at->line),
+                                                  static_cast<toml::source_index>(at->column)},
+                            std::make_shared<const std::string>(source));
+  }
+  return toml::parse(text, source);
+}
+
 // ---------------------------------------------------------------------------------- the document
 
 ConfigDocument::ConfigDocument(std::string_view text, std::string name) : name_(std::move(name)) {
@@ -270,12 +293,11 @@ ConfigDocument::ConfigDocument(std::string_view text, std::string name) : name_(
     fail("{}: the config is {} bytes; at most {} are read (a config is a few kilobytes)", name_, text.size(),
          kMaxConfigBytes);
   }
-  if (const TomlNesting nesting = toml_nesting(text); nesting.depth > kMaxConfigNesting) {
-    fail("{}:{}: tables, arrays and dotted keys nested more than {} levels deep", name_, nesting.line,
-         kMaxConfigNesting);
+  if (const TomlScan scan = scan_toml(text); scan.depth > kMaxConfigNesting) {
+    fail("{}:{}: tables, arrays and dotted keys nested more than {} levels deep", name_, scan.line, kMaxConfigNesting);
   }
   try {
-    root_ = toml::parse(text, name_);
+    root_ = parse_toml(text, name_);
   } catch (const toml::parse_error& e) {
     fail("{}:{}:{}: invalid TOML: {}", name_, e.source().begin.line, e.source().begin.column, e.description());
   }
@@ -291,12 +313,12 @@ void ConfigDocument::set(std::string_view key_path, std::string_view value_text,
     fail("{}: the value is {} bytes; at most {} are read", origin, value_text.size(), kMaxConfigBytes);
   }
   const std::string text = fmt::format("{} = {}", key_path, value_text);
-  if (toml_nesting(text).depth > kMaxConfigNesting) {
+  if (scan_toml(text).depth > kMaxConfigNesting) {
     fail("{}: tables, arrays and dotted keys nested more than {} levels deep", origin, kMaxConfigNesting);
   }
   toml::table parsed;
   try {
-    parsed = toml::parse(text, origin);
+    parsed = parse_toml(text, origin);
   } catch (const toml::parse_error& e) {
     if (is_decimal_integer(value_text)) {
       fail("{}: {}: {} is out of range: integers must be in [{}, {}]", origin, abbreviated(key_path), abbreviated(value_text),
@@ -308,7 +330,7 @@ void ConfigDocument::set(std::string_view key_path, std::string_view value_text,
     };
     if (!is_bare_word(value_text)) not_a_value();
     try {
-      parsed = toml::parse(fmt::format("{} = {}", key_path, quoted(value_text)), origin);
+      parsed = parse_toml(fmt::format("{} = {}", key_path, quoted(value_text)), origin);
     } catch (const toml::parse_error&) {
       not_a_value();  // not even as a string, e.g. invalid UTF-8
     }

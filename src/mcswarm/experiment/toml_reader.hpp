@@ -153,14 +153,28 @@ class TomlReader {
 /// Step 2 above: fails on the first value (in document order) that nothing read.
 void check_unknown_keys(const ConfigDocument& document);
 
-/// The deepest nesting in a TOML text (see kMaxConfigNesting) and the line where it is reached.
-struct TomlNesting {
+/// What a scan of a TOML text finds before it is parsed: the deepest nesting (see
+/// kMaxConfigNesting) and the line where it is reached, and the first byte outside strings and
+/// comments that is not ASCII.
+struct TomlScan {
+  struct Position {
+    std::size_t line = 1;
+    std::size_t column = 1;  ///< in bytes, from 1
+  };
   std::size_t depth = 0;
   std::size_t line = 1;
+  std::optional<Position> non_ascii;
 };
 /// Scans `text` without parsing it; linear, and safe on malformed input (toml++ then reports the
-/// syntax error). Stops as soon as `limit` is exceeded.
-[[nodiscard]] TomlNesting toml_nesting(std::string_view text, std::size_t limit = kMaxConfigNesting);
+/// syntax error). Stops as soon as the nesting exceeds `limit`.
+[[nodiscard]] TomlScan scan_toml(std::string_view text, std::size_t limit = kMaxConfigNesting);
+
+/// toml::parse, but refusing first what toml++ 3.3 (Debian 12) must not be given: a non-ASCII
+/// character where a key or bare value is being read reaches an "unreachable" branch of its
+/// whitespace test (undefined behaviour; found by fuzzing). Such text is never valid TOML, so it
+/// is refused with a toml::parse_error at its line and column like any other syntax error. Every
+/// TOML text mcswarm reads goes through here.
+[[nodiscard]] toml::table parse_toml(std::string_view text, std::string_view source = {});
 
 /// True for bare TOML keys joined by single dots: "radio.link.k".
 [[nodiscard]] bool is_dotted_key(std::string_view key);
