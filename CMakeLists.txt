@@ -16,7 +16,7 @@ option(MCSWARM_WERROR "Treat compiler warnings as errors" OFF)
 option(MCSWARM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MCSWARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MCSWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(MCSWARM_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang; see the fuzz preset)" OFF)
+option(MCSWARM_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang; see the sanitize preset)" OFF)
 option(MCSWARM_MPI "Build `mcswarm sweep --mpi` when an MPI library is found (OpenMPI: libopenmpi-dev)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -6,7 +6,7 @@ BUILD_DIR := build/$(PRESET)
 MCSWARM := $(BUILD_DIR)/apps/mcswarm/mcswarm
 RESULTS ?= results
 
-.PHONY: all deps configure build test reproduce bench test-asan asan-runs test-clang fuzz docs clean
+.PHONY: all deps configure build test reproduce bench test-sanitize sanitize-runs test-clang fuzz docs clean
 
 all: build
 
@@ -32,15 +32,16 @@ reproduce: build
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_bench; do $$b; done
 
-# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (tests and program only).
-test-asan:
-	scripts/ci-stages.sh asan-tests
+# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (the `sanitize` preset: clang
+# 14, tests, program and fuzz harnesses in one build).
+test-sanitize:
+	scripts/ci-stages.sh sanitize-tests
 
-# Whole runs, the radio alone and a small sweep with the sanitized program.
-asan-runs:
-	scripts/ci-stages.sh asan-runs
+# Whole runs, the radio alone, the analysis and a small sweep with the sanitized program.
+sanitize-runs:
+	scripts/ci-stages.sh sanitize-runs
 
-# Every libFuzzer harness of fuzz/ for FUZZ_SECONDS each (clang 14; fails on any finding).
+# Every libFuzzer harness of fuzz/ for FUZZ_SECONDS each (the `sanitize` build; fails on any finding).
 FUZZ_SECONDS ?= 60
 fuzz:
 	scripts/fuzz.sh $(FUZZ_SECONDS)

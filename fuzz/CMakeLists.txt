@@ -1,8 +1,8 @@
-# libFuzzer harnesses (clang only; the `fuzz` preset builds them with -fsanitize=fuzzer,address,
+# libFuzzer harnesses (clang only; the `sanitize` preset builds them with -fsanitize=fuzzer,address,
 # undefined). Adding a harness: write fuzz/<name>_fuzzer.cpp (see fuzz_support.hpp), put a few seed
 # inputs in fuzz/corpus/<name>/, and add `mcswarm_add_fuzzer(<name>)` below; `make fuzz` runs it.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "The fuzz harnesses need clang (cmake --preset fuzz)")
+  message(FATAL_ERROR "The fuzz harnesses need clang (cmake --preset sanitize)")
 endif()
 
 add_library(mcswarm_fuzz_support OBJECT fuzz_support.cpp)

@@ -1,17 +1,16 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing stages of CI, one command per stage, each timed. .ci/run calls them.
+# All three use one build, the `sanitize` preset: clang 14 with AddressSanitizer,
+# UndefinedBehaviorSanitizer and libFuzzer's coverage, tests, program and fuzz harnesses (no
+# benchmarks, no Python module). Being a clang build, its test suite is also the check that the
+# golden fingerprints and the deterministic maths' known answers do not depend on the compiler.
 #
-#   scripts/ci-stages.sh asan-tests     the whole test suite built with AddressSanitizer and
-#                                       UndefinedBehaviorSanitizer (the `asan` preset; tests and the
-#                                       program only, no benchmarks)
-#   scripts/ci-stages.sh asan-runs      whole runs of every policy, the radio alone, a small sweep and
-#                                       its export with the sanitized program
-#   scripts/ci-stages.sh clang-fingerprints
-#                                       the library and its core and sim tests built with clang 14
-#                                       (the `clang` preset): the golden fingerprints and the
-#                                       deterministic maths' known answers must come out as with g++
-#   scripts/ci-stages.sh fuzz [SECONDS] every fuzz harness for SECONDS (default 60) each
-#   scripts/ci-stages.sh all [SECONDS]  all four
+#   scripts/ci-stages.sh sanitize-tests  the whole test suite (but the browser viewer's tests)
+#   scripts/ci-stages.sh sanitize-runs   whole runs of every policy, link model and protocol, the
+#                                        radio alone, the analysis, a small sweep and its export
+#                                        with the sanitized program
+#   scripts/ci-stages.sh fuzz [SECONDS]  every fuzz harness for SECONDS (default 60) each
+#   scripts/ci-stages.sh all [SECONDS]   all three
 #
 # A stage fails on any test failure, sanitizer report (the sanitized build aborts on the first
 # one), leak, fuzz crash or timeout. JOBS (default 2) sets the build's parallelism.
@@ -29,20 +28,20 @@ timed() {
   echo "ci-stages: $stage took $(( SECONDS - start )) s"
 }
 
-asan_build() {
-  scripts/ensure-deps.sh
-  [[ -f build/asan/build.ninja ]] || cmake --preset asan >/dev/null
-  cmake --build --preset asan -j "$jobs"
+sanitize_build() {
+  scripts/ensure-deps.sh sanitize
+  [[ -f build/sanitize/build.ninja ]] || cmake --preset sanitize >/dev/null
+  cmake --build --preset sanitize -j "$jobs"
 }
 
-asan_tests() {
-  asan_build
-  ctest --preset asan
+sanitize_tests() {
+  sanitize_build
+  ctest --preset sanitize
 }
 
-asan_runs() {
-  asan_build
-  local program=build/asan/apps/mcswarm/mcswarm
+sanitize_runs() {
+  sanitize_build
+  local program=build/sanitize/apps/mcswarm/mcswarm
   local work
   work=$(mktemp -d)
   trap 'rm -rf "$work"; trap - RETURN' RETURN
@@ -66,28 +65,17 @@ asan_runs() {
   "$program" list >/dev/null
 }
 
-# Not the whole suite (`make test-clang` runs that): the tests that pin results bit for bit.
-clang_fingerprints() {
-  scripts/ensure-deps.sh
-  [[ -f build/clang/build.ninja ]] || cmake --preset clang -DMCSWARM_PYTHON=OFF >/dev/null
-  cmake --build --preset clang -j "$jobs" --target core_tests sim_tests
-  build/clang/tests/core_tests --gtest_brief=1
-  build/clang/tests/sim_tests --gtest_brief=1
-}
-
 case "${1:-all}" in
-  asan-tests) timed asan-tests asan_tests ;;
-  asan-runs) timed asan-runs asan_runs ;;
-  clang-fingerprints) timed clang-fingerprints clang_fingerprints ;;
+  sanitize-tests) timed sanitize-tests sanitize_tests ;;
+  sanitize-runs) timed sanitize-runs sanitize_runs ;;
   fuzz) timed fuzz scripts/fuzz.sh "${2:-60}" ;;
   all)
-    timed asan-tests asan_tests
-    timed asan-runs asan_runs
-    timed clang-fingerprints clang_fingerprints
+    timed sanitize-tests sanitize_tests
+    timed sanitize-runs sanitize_runs
     timed fuzz scripts/fuzz.sh "${2:-60}"
     ;;
   *)
-    echo "usage: scripts/ci-stages.sh asan-tests|asan-runs|clang-fingerprints|fuzz [SECONDS]|all [SECONDS]" >&2
+    echo "usage: scripts/ci-stages.sh sanitize-tests|sanitize-runs|fuzz [SECONDS]|all [SECONDS]" >&2
     exit 2
     ;;
 esac

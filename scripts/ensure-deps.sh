@@ -3,7 +3,8 @@
 # test the browser viewer (node and npm, Debian's Chromium), if any are missing. Safe to run any
 # number of times: it does nothing when everything is present. The viewer's npm packages come
 # from scripts/ensure-viewer-deps.sh.
-# `scripts/ensure-deps.sh fuzz` also installs libFuzzer (clang 14's runtime) for `make fuzz`.
+# `scripts/ensure-deps.sh sanitize` also installs clang 14's sanitizer and libFuzzer runtimes, for the
+# `sanitize` preset (make test-sanitize, make fuzz).
 set -euo pipefail
 
 packages=(
@@ -18,7 +19,7 @@ packages=(
 )
 # node and npm: Debian's nodejs and npm packages, unless a node (with npm) is installed already.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
-if [[ "${1:-}" == "fuzz" ]]; then
+if [[ "${1:-}" == "sanitize" ]]; then
   packages+=(libclang-rt-14-dev)
 fi
 

@@ -30,7 +30,8 @@ if(_cli_tests)
     MCSWARM_CLI_PATH="$<TARGET_FILE:mcswarm_cli>")
   add_dependencies(cli_tests mcswarm_cli)
   if(MCSWARM_HAVE_MPI)  # tests/cli/mpi_cli_test.cpp runs `mpirun ... mcswarm sweep --mpi`
-    target_compile_definitions(cli_tests PRIVATE MCSWARM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    target_compile_definitions(cli_tests PRIVATE MCSWARM_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                                                 MCSWARM_SANITIZED=$<BOOL:${MCSWARM_SANITIZE}>)
   endif()
   gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()

@@ -34,7 +34,7 @@ constexpr std::int64_t kRuns = 18;
 // its dynamically loaded components behind at MPI_Finalize (LeakSanitizer reports them with
 // unknown frames, so no suppression can name them). Memory errors and undefined behaviour are
 // still fatal.
-#ifdef __SANITIZE_ADDRESS__
+#if MCSWARM_SANITIZED  // the sanitize preset (any compiler)
 constexpr const char* kRankEnvironment = "env ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
 #else
 constexpr const char* kRankEnvironment = "";
