@@ -125,6 +125,7 @@ const std::vector<BadInput> kBadInputs = {
     {"RunOutFull", {"run", "--duration", "2", "--out", "/dev/full", "-q"}, 1, {"--out file '/dev/full': cannot write: No space left on device"}},
     {"RunSvgUnwritable", {"run", "--snapshot", "1", "--svg", "/proc/x/a.svg"}, 1, {"for --svg file '/proc/x/a.svg'"}},
     {"RunMapCsvFull", {"run", "--duration", "2", "--snapshot", "1", "--map-csv", "/dev/full", "-q"}, 1, {"'/dev/full': cannot write: No space left on device"}},
+    {"RunTraceFull", {"run", "--duration", "2", "--trace", "/dev/full", "-q"}, 1, {"trace file '/dev/full': cannot write: No space left on device"}},
     {"RadioCsvFull", {"radio", "--duration", "1", "--csv", "/dev/full"}, 1, {"--csv file '/dev/full': cannot write: No space left on device"}},
     {"ShowOutFull", {"config", "show", "--out", "/dev/full"}, 1, {"--out file '/dev/full': cannot write: No space left on device"}},
     {"DocsOutFull", {"config", "docs", "--out", "/dev/full"}, 1, {"--out file '/dev/full': cannot write: No space left on device"}},

@@ -8,12 +8,14 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <utility>
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/core/version.hpp"
 
 namespace mcswarm {
@@ -64,13 +66,58 @@ enum class Packing : std::uint8_t {
   kStored,     ///< zlib level 0: stored as is, for data that does not compress
 };
 
+/// The compressed bytes of one section, in fixed-size chunks that are reused from section to
+/// section. A section's size is only known at its end, and it must be written after a header that
+/// states it; collecting it in chunks (allocated once, never copied to grow) keeps writing a trace
+/// to about the memory of its largest compressed section, touched once. (Fresh memory is the main
+/// cost of recording a trace, more than deflating it: see bench/trace_bench.cpp.)
+class CompressedChunks {
+ public:
+  /// Forgets the bytes, keeps the chunks.
+  void clear() {
+    for (Chunk& chunk : chunks_) chunk.used = 0;
+    current_ = 0;
+  }
+
+  /// Free space for zlib to write into (the rest of the current chunk, or a next one).
+  std::pair<char*, std::size_t> space(std::size_t minimum) {
+    if (current_ < chunks_.size() && kChunkSize - chunks_[current_].used >= minimum) {
+      Chunk& chunk = chunks_[current_];
+      return {chunk.bytes.get() + chunk.used, kChunkSize - chunk.used};
+    }
+    if (current_ < chunks_.size()) ++current_;
+    if (current_ == chunks_.size()) chunks_.push_back({std::make_unique_for_overwrite<char[]>(kChunkSize), 0});
+    return {chunks_[current_].bytes.get(), kChunkSize};
+  }
+  /// zlib wrote `bytes` at the start of the space last handed out.
+  void commit(std::size_t bytes) { chunks_[current_].used += bytes; }
+
+  template <class Sink>
+  void write_to(Sink& sink) const {
+    for (const Chunk& chunk : chunks_) {
+      if (chunk.used > 0) sink(std::string_view(chunk.bytes.get(), chunk.used));
+    }
+  }
+
+ private:
+  static constexpr std::size_t kChunkSize = std::size_t{1} << 18;
+  struct Chunk {
+    std::unique_ptr<char[]> bytes;
+    std::size_t used = 0;
+  };
+  std::vector<Chunk> chunks_;
+  std::size_t current_ = 0;
+};
+
 /// Writes one section as one gzip member (RFC 1952: no file name, modification time 0, so the
-/// bytes depend only on the data). Values go into a small buffer that is deflated whenever it fills
-/// up or the packing changes, so a section is never held whole uncompressed.
+/// bytes depend only on the data) into `out`. Values go into a small buffer that is deflated
+/// whenever it fills up or the packing changes, so a section is never held whole uncompressed.
 class SectionWriter {
  public:
   /// With TraceCompression::kSmallest every part is deflated at zlib level 9, whatever it asks for.
-  explicit SectionWriter(TraceCompression compression) : smallest_(compression == TraceCompression::kSmallest) {
+  SectionWriter(TraceCompression compression, CompressedChunks& out)
+      : smallest_(compression == TraceCompression::kSmallest), out_(out) {
+    out_.clear();
     const auto [level, strategy] = zlib_parameters(Packing::kDeflate);
     MCSWARM_ASSERT(deflateInit2(&stream_, level, Z_DEFLATED, 15 + 16, 8, strategy) == Z_OK, "zlib deflateInit2 failed");
     buffer_.reserve(kBufferSize);
@@ -86,8 +133,7 @@ class SectionWriter {
     const auto [level, strategy] = zlib_parameters(packing);
     int result = Z_BUF_ERROR;
     while (result == Z_BUF_ERROR) {  // deflateParams first finishes the current block
-      make_room();
-      result = deflateParams(&stream_, level, strategy);
+      result = with_room([&] { return deflateParams(&stream_, level, strategy); });
     }
     MCSWARM_ASSERT(result == Z_OK, "zlib deflateParams failed");
     packing_ = packing;
@@ -126,17 +172,15 @@ class SectionWriter {
   /// The section's bytes before compression.
   [[nodiscard]] std::uint64_t raw_size() const { return stream_.total_in + buffer_.size(); }
 
-  /// The gzip member.
-  std::string finish() {
+  /// Ends the gzip member; returns its size (its bytes are in the chunks given to the constructor).
+  std::uint64_t finish() {
     flush();
     int result = Z_OK;
     while (result != Z_STREAM_END) {
-      make_room();
-      result = deflate(&stream_, Z_FINISH);
+      result = with_room([&] { return deflate(&stream_, Z_FINISH); });
       MCSWARM_ASSERT(result == Z_OK || result == Z_STREAM_END || result == Z_BUF_ERROR, "zlib deflate failed");
     }
-    out_.resize(stream_.total_out);
-    return std::move(out_);
+    return stream_.total_out;
   }
 
   static std::uint32_t count32(std::size_t n) {
@@ -171,26 +215,28 @@ class SectionWriter {
     stream_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
     stream_.avail_in = static_cast<uInt>(bytes.size());
     while (stream_.avail_in > 0) {
-      make_room();
-      MCSWARM_ASSERT(deflate(&stream_, Z_NO_FLUSH) == Z_OK, "zlib deflate failed");
+      MCSWARM_ASSERT(with_room([&] { return deflate(&stream_, Z_NO_FLUSH); }) == Z_OK, "zlib deflate failed");
     }
   }
 
-  /// Some free output space (zlib makes progress with any, and says when it needs more).
-  void make_room() {
+  /// Calls zlib with some free output space (zlib makes progress with any, and says when it needs
+  /// more), then counts what it wrote.
+  template <class ZlibCall>
+  int with_room(ZlibCall&& call) {
     constexpr std::size_t kMinimum = 1024;
-    if (stream_.avail_out >= kMinimum) return;
-    const std::size_t used = stream_.total_out;
-    out_.resize(std::max(2 * out_.size(), used + kBufferSize));
-    stream_.next_out = reinterpret_cast<Bytef*>(out_.data() + used);
-    stream_.avail_out = static_cast<uInt>(out_.size() - used);
+    const auto [space, size] = out_.space(kMinimum);
+    stream_.next_out = reinterpret_cast<Bytef*>(space);
+    stream_.avail_out = static_cast<uInt>(size);
+    const int result = call();
+    out_.commit(size - stream_.avail_out);
+    return result;
   }
 
   bool smallest_;
+  CompressedChunks& out_;
   z_stream stream_{};
   Packing packing_ = Packing::kDeflate;
   std::string buffer_;
-  std::string out_;
 };
 
 std::uint32_t count32(std::size_t n) { return SectionWriter::count32(n); }
@@ -265,25 +311,23 @@ void pose_section(const Trace& trace, SectionWriter& w) {
     w.varint(static_cast<std::uint64_t>(tick.count() - previous_tick));
     previous_tick = tick.count();
   }
-  std::vector<std::uint64_t> deltas;
-  deltas.reserve(kPoseComponents * robots * frames);
-  for (std::size_t r = 0; r < robots; ++r) {
-    for (std::size_t c = 0; c < kPoseComponents; ++c) {
-      std::uint64_t previous = 0;
-      for (std::size_t f = 0; f < frames; ++f) {
-        const auto bits = std::bit_cast<std::uint64_t>(component(trace.poses[f * robots + r], c));
-        deltas.push_back(bits ^ previous);
-        previous = bits;
-      }
-    }
-  }
-  std::string plane(deltas.size(), '\0');
+  // Plane by plane, each computed from the poses (the XORs are cheap; a copy of all of them
+  // would be fresh memory the size of the section).
+  std::string plane(kPoseComponents * robots * frames, '\0');
   for (std::size_t b = 0; b < 8; ++b) {
     std::size_t zeros = 0;
-    for (std::size_t i = 0; i < deltas.size(); ++i) {
-      const auto byte = static_cast<std::uint8_t>(deltas[i] >> (8 * b));
-      plane[i] = static_cast<char>(byte);
-      zeros += byte == 0 ? 1 : 0;
+    std::size_t i = 0;
+    for (std::size_t r = 0; r < robots; ++r) {
+      for (std::size_t c = 0; c < kPoseComponents; ++c) {
+        std::uint64_t previous = 0;
+        for (std::size_t f = 0; f < frames; ++f, ++i) {
+          const auto bits = std::bit_cast<std::uint64_t>(component(trace.poses[f * robots + r], c));
+          const auto byte = static_cast<std::uint8_t>((bits ^ previous) >> (8 * b));
+          previous = bits;
+          plane[i] = static_cast<char>(byte);
+          zeros += byte == 0 ? 1 : 0;
+        }
+      }
     }
     w.pack_as(2 * zeros > plane.size() ? Packing::kRunLength : Packing::kStored);
     w.raw(plane);
@@ -428,18 +472,18 @@ void write_trace(const Trace& trace, TraceCompression compression, Sink&& sink) 
   const std::uint32_t sections = count32(kSectionOrder.size());
   sink(le_bytes(version));
   sink(le_bytes(sections));
+  CompressedChunks stored;
   for (const Tag& tag : kSectionOrder) {
-    SectionWriter section(compression);
+    SectionWriter section(compression, stored);
     write_section(tag, trace, section);
     const std::uint64_t raw_size = section.raw_size();
-    const std::string stored = section.finish();
+    const std::uint64_t stored_size = section.finish();
     const std::uint32_t flags = 0;  // none defined in version 1
-    const std::uint64_t stored_size = stored.size();
     sink(tag_text(tag));
     sink(le_bytes(flags));
     sink(le_bytes(stored_size));
     sink(le_bytes(raw_size));
-    sink(stored);
+    stored.write_to(sink);
   }
 }
 
@@ -864,11 +908,9 @@ Trace decode_trace(std::string_view bytes, std::string_view name) {
 }
 
 void write_trace_file(const std::filesystem::path& path, const Trace& trace) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail_runtime("cannot write the trace file '{}'", path.string());
-  write_trace(trace, TraceCompression::kFastest, [&out](std::string_view bytes) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
-  out.close();
-  if (!out) fail_runtime("error while writing the trace file '{}'", path.string());
+  OutputFile out(path, "trace file");
+  write_trace(trace, TraceCompression::kFastest, [&out](std::string_view bytes) { out.write(bytes); });
+  out.commit();
 }
 
 Trace read_trace_file(const std::filesystem::path& path) {
