@@ -32,13 +32,15 @@ std::unique_ptr<ConfigDocument> open_document(const ConfigSource& source, std::s
   return document;
 }
 
-// The three steps of a strict read (toml_reader.hpp).
-ExperimentConfig read_document(ConfigDocument& document) {
+// The three steps of a strict read (toml_reader.hpp), then the command's own checks, if any.
+ExperimentConfig read_document(ConfigDocument& document,
+                               const std::function<void(const ExperimentConfig&)>& command_checks = {}) {
   ExperimentConfig config;
   TomlReader root(document, document.root(), "");
   config_schema::read_members(root, config_schema_root(), config);
   check_unknown_keys(document);
   check_settings(config, document);
+  if (command_checks) check_located(document, [&] { command_checks(config); });
   return config;
 }
 
@@ -66,6 +68,10 @@ ConfigSource read_config_file(const std::string& path) {
 
 ExperimentConfig parse_config(const ConfigSource& source, std::span<const Assignment> run_assignments) {
   return read_document(*open_document(source, run_assignments));
+}
+
+ExperimentConfig parse_config(const ConfigSource& source, const std::function<void(const ExperimentConfig&)>& command_checks) {
+  return read_document(*open_document(source, {}), command_checks);
 }
 
 std::string effective_config_text(const ConfigSource& source, std::span<const Assignment> run_assignments) {

@@ -17,12 +17,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
 
+#include "mcswarm/experiment/radio_experiment_settings.hpp"
 #include "mcswarm/experiment/sweep.hpp"
 #include "mcswarm/sim/simulation_settings.hpp"
 
@@ -30,7 +32,8 @@ namespace mcswarm {
 
 /// The settings of a run plus the sweep axes of the experiment.
 struct ExperimentConfig : SimulationSettings {
-  std::vector<SweepAxis> sweep;  ///< [[sweep.axes]]; empty: a single run
+  std::vector<SweepAxis> sweep;                ///< [[sweep.axes]]; empty: a single run
+  RadioExperimentSettings radio_experiment{};  ///< [radio_experiment]: only `mcswarm radio` reads it
 };
 
 /// One override of a config key: a dotted key path, any TOML value as text, and where it came from.
@@ -64,6 +67,11 @@ ConfigSource read_config_file(const std::string& path);
 
 /// Parses the source (after its overrides and then `run_assignments`). Throws Error on bad input.
 ExperimentConfig parse_config(const ConfigSource& source, std::span<const Assignment> run_assignments = {});
+
+/// parse_config, then one command's own checks of the result (`mcswarm radio`: its nodes against
+/// the MAC, its positions file). An Error they throw is located like the config's own: prefixed
+/// with the file and line, or the flag, of every key path its message names.
+ExperimentConfig parse_config(const ConfigSource& source, const std::function<void(const ExperimentConfig&)>& command_checks);
 
 /// The canonical text of the effective config of one run: the source with its overrides and
 /// `run_assignments` applied, every key written with its value (defaults filled in), only the

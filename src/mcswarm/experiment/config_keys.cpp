@@ -250,6 +250,41 @@ class TraceTable final : public Member<MeasuredTraceLink> {
   }
 };
 
+/// The radio experiment's queueing periods: one number of ticks for every MAC buffer, or an array
+/// of one per buffer (radio_experiment_settings.hpp).
+struct Periods {
+  using Value = std::vector<Ticks>;
+  void read(TomlReader& table, std::string_view key, std::vector<Ticks>& out) const {
+    const toml::node* node = table.raw(key);
+    if (node == nullptr) return;
+    const auto period = [&](const toml::node& value) {
+      const auto* count = value.as_integer();
+      if (count == nullptr || count->get() < 1 || static_cast<double>(count->get()) > kMaxTickCount) {
+        table.fail_at(key, fmt::format("expected a number of ticks in [1, {}], or an array of them (one per buffer)",
+                                       compact_number(kMaxTickCount)));
+      }
+      return Ticks(count->get());
+    };
+    std::vector<Ticks> periods;
+    if (const auto* array = node->as_array()) {
+      if (array->empty() || array->size() > kMaxBuffers) {
+        table.fail_at(key, fmt::format("{} periods; give 1..{} (one per buffer)", array->size(), kMaxBuffers));
+      }
+      for (const toml::node& element : *array) periods.push_back(period(element));
+    } else {
+      periods.push_back(period(*node));
+    }
+    out = std::move(periods);
+  }
+  [[nodiscard]] std::string literal(const std::vector<Ticks>& value) const {
+    std::vector<std::string> counts;
+    for (const Ticks period : value) counts.push_back(fmt::format("{}", period.count()));
+    return counts.size() == 1 ? counts.front() : fmt::format("[{}]", fmt::join(counts, ", "));
+  }
+  [[nodiscard]] std::string type() const { return "integer | array of integers"; }
+  [[nodiscard]] std::string range_text() const { return fmt::format("in [1, {}]", compact_number(kMaxTickCount)); }
+};
+
 // ------------------------------------------------------------------------------------ [sweep]
 
 bool is_sweepable_key(std::string_view path);
@@ -281,6 +316,11 @@ class SweepSection final : public Member<ExperimentConfig> {
       SweepAxis axis;
       if (!axis_table.has("key")) axis_table.fail_at("key", "every sweep axis needs a key (a dotted key path)");
       axis.key = *axis_table.string("key");
+      if (axis.key.starts_with("radio_experiment.")) {
+        axis_table.fail_at("key", fmt::format("'{}' is a key of mcswarm radio, which runs no sweep; the runs of a sweep "
+                                              "do not read [radio_experiment]",
+                                              axis.key));
+      }
       if (!is_sweepable_key(axis.key)) {
         std::vector<std::string_view> keys;
         for (const ConfigKeyInfo& row : config_key_table()) keys.push_back(row.path);
@@ -431,7 +471,7 @@ Members<ArenaGeneratorSettings> declare_arena() {
       key<G>("max_count", &G::max_count, integer<int>(0, kMaxObstacles), {"", "see min_count"}),
   };
   return {
-      key<A>("robot_count", &A::robot_count, integer<int>(1, kMaxRobots), {"", "robots node0 .. node{N-1}"}),
+      key<A>("robot_count", &A::robot_count, integer<int>(1, kMaxRobots), {"", "robots node0 .. node{N-1}; in mcswarm radio the static nodes"}),
       key<A>("cluster_centre_limit", &A::cluster_centre_limit, real(distance),
              {"m", "the robot cluster centre is drawn from U(-limit, +limit)^2"}),
       key<A>("robot_offset_limit", &A::robot_offset_limit, real(distance),
@@ -714,6 +754,36 @@ Members<ExperimentConfig> declare_explorer() {
           part<ExperimentConfig, ExplorerSettings>(&S::explorer, explorer)};
 }
 
+Members<RadioExperimentSettings> declare_radio_experiment() {
+  using R = RadioExperimentSettings;
+  const auto spacing = key<R>("spacing", &R::spacing, real(NumberRange::positive_up_to(kMaxArenaHalfExtent)),
+                              {"m", "distance between neighbours (nodes stand at least two body radii apart)"});
+  return {
+      choice<R, R>(
+          "layout", "",
+          "where the nodes stand (arena.robot_count of them, no walls); every node is a Pi-Puck body",
+          &itself<R>,
+          {enum_alternative<R, NodeLayout>("line", "node i at (i * spacing, 0)", &R::layout, NodeLayout::kLine, {spacing}),
+           enum_alternative<R, NodeLayout>("grid", "a square grid filled row by row, ceil(sqrt(N)) nodes a row",
+                                           &R::layout, NodeLayout::kGrid, {spacing}),
+           enum_alternative<R, NodeLayout>(
+               "circle", "evenly on a circle round the origin, node i at angle 2 pi i / N", &R::layout,
+               NodeLayout::kCircle,
+               {key<R>("radius", &R::radius, real(NumberRange::positive_up_to(kMaxArenaHalfExtent)),
+                       {"m", "the circle's radius"})}),
+           enum_alternative<R, NodeLayout>(
+               "file", "one node per line of a CSV file", &R::layout, NodeLayout::kFile,
+               {key<R>("positions_file", &R::positions_file, Text{.max_length = 4096},
+                       {"", "a CSV of \"x,y\" lines in metres, one per node ('#' comments, blank lines and a first "
+                            "line \"x,y\" skipped), relative to the working directory; as many lines as "
+                            "arena.robot_count"})})}),
+      key<R>("period_ticks", &R::periods, Periods{},
+             {"ticks", "every node queues one message into each MAC buffer (radio.mac.buffers) every this many ticks, "
+                       "node i first at tick 1 + floor(i P / N); one period for every buffer, or an array of one per "
+                       "buffer"}),
+  };
+}
+
 Members<ExperimentConfig> declare_run() {
   using C = ExperimentConfig;
   using S = SimulationSettings;
@@ -786,6 +856,11 @@ const config_schema::Members<ExperimentConfig>& run_schema() {
 const config_schema::Members<ExperimentConfig>& config_schema_root() {
   static const Members<ExperimentConfig> schema = [] {
     Members<ExperimentConfig> members = run_schema();
+    members.push_back(section<ExperimentConfig, RadioExperimentSettings>(
+        "radio_experiment",
+        "mcswarm radio: the static nodes and their traffic (the node count is arena.robot_count; the link, the MAC and "
+        "its buffers, the duration and the seed are the keys above); runs of the exploration ignore this table",
+        &ExperimentConfig::radio_experiment, declare_radio_experiment()));
     members.push_back(std::make_shared<SweepSection>());
     return members;
   }();
@@ -812,6 +887,8 @@ bool is_sweepable_key(std::string_view path) {
 }
 
 }  // namespace
+
+void check_located(const ConfigDocument& document, const std::function<void()>& check) { located(document, check); }
 
 void check_settings(const ExperimentConfig& config, const ConfigDocument& document) {
   located(document, [&] {

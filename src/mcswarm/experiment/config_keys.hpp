@@ -4,6 +4,8 @@
 // Internal to the config implementation.
 #pragma once
 
+#include <functional>
+
 #include "mcswarm/experiment/config.hpp"
 #include "mcswarm/experiment/config_limits.hpp"
 #include "mcswarm/experiment/config_schema.hpp"
@@ -19,5 +21,10 @@ const config_schema::Members<ExperimentConfig>& run_schema();
 /// The checks that involve several keys (robots inside the walls, slot table against robots, ...),
 /// run after every key has been read; errors are located at the keys they name.
 void check_settings(const ExperimentConfig& config, const ConfigDocument& document);
+
+/// Runs `check`; an Error it throws is thrown again prefixed with the document's location of every
+/// key path its message names (the file and line, or "with --flag ..."), or with the document's
+/// sources if it names none.
+void check_located(const ConfigDocument& document, const std::function<void()>& check);
 
 }  // namespace mcswarm

@@ -136,6 +136,58 @@ void RadioExperimentConfig::validate() const {
   if (duration.count() < 1) fail("the duration must be at least 1 tick");
 }
 
+RadioExperimentConfig radio_experiment_config(const ExperimentConfig& config) {
+  const RadioExperimentSettings& settings = config.radio_experiment;
+  const auto nodes = static_cast<std::size_t>(config.arena.robot_count);
+  RadioExperimentConfig experiment;
+  switch (settings.layout) {
+    case NodeLayout::kLine: experiment.positions = line_layout(nodes, settings.spacing); break;
+    case NodeLayout::kGrid: experiment.positions = grid_layout(nodes, settings.spacing); break;
+    case NodeLayout::kCircle: experiment.positions = circle_layout(nodes, settings.radius); break;
+    case NodeLayout::kFile: {
+      if (settings.positions_file.empty()) {
+        fail("radio_experiment.layout = \"file\" needs radio_experiment.positions_file, a CSV of 'x,y' lines");
+      }
+      try {
+        experiment.positions = read_positions_csv(settings.positions_file);
+      } catch (const Error& e) {
+        fail("radio_experiment.positions_file: {}", e.what());
+      }
+      if (experiment.positions.size() != nodes) {
+        fail("radio_experiment.positions_file '{}' has {} positions, but arena.robot_count is {} (one node per robot)",
+             settings.positions_file, experiment.positions.size(), nodes);
+      }
+      break;
+    }
+  }
+  if (std::holds_alternative<ObstacleLink>(config.link.alternative())) {
+    fail("radio.link.model = \"obstacle\" has nothing to attenuate in mcswarm radio, whose nodes stand in a plane "
+         "without walls or obstacles; use \"log-distance\", the same model without them");
+  }
+  experiment.link = config.link;
+  experiment.mac = config.mac;
+  const std::size_t buffers = std::visit([](const auto& mac) { return mac.buffers.size(); }, config.mac);
+  if (settings.periods.size() == 1) {
+    experiment.periods.assign(buffers, settings.periods.front());
+  } else if (settings.periods.size() == buffers) {
+    experiment.periods = settings.periods;
+  } else {
+    fail("radio_experiment.period_ticks gives {} periods for the {} buffers of radio.mac.buffers: give one period for "
+         "every buffer or one per buffer",
+         settings.periods.size(), buffers);
+  }
+  experiment.duration = config.duration;
+  experiment.seed = config.seed;
+  experiment.validate();
+  return experiment;
+}
+
+RadioExperimentConfig parse_radio_experiment_config(const ConfigSource& source) {
+  RadioExperimentConfig experiment;
+  (void)parse_config(source, [&experiment](const ExperimentConfig& config) { experiment = radio_experiment_config(config); });
+  return experiment;
+}
+
 double BufferReport::delivery_ratio() const {
   return counters.queued == 0 ? 0.0 : static_cast<double>(counters.confirmed) / static_cast<double>(counters.queued);
 }

@@ -1,6 +1,10 @@
 // A protocol-only experiment: static radio nodes, periodic traffic, no exploring robots.
 //
-// `mcswarm radio` runs this. It places N nodes (on a line, on a circle, or from a file), gives
+// `mcswarm radio` runs this, set up from the experiment config like every other command
+// (`radio_experiment_config`): arena.robot_count nodes placed as [radio_experiment] says, the link
+// model radio.link, the MAC and its buffers radio.mac, a queueing period per buffer from
+// [radio_experiment], experiment.duration_s and experiment.seed. It places N nodes (on a line, a
+// grid, a circle, or from a file), gives
 // every node the same MAC and every buffer a queueing period, and runs the simulation's own tick
 // (sim/simulation.hpp) with the nodes as Pi-Puck bodies that stand still in an arena without walls
 // and a TrafficController (app/traffic_controller.hpp) as their application; an observer follows
@@ -35,6 +39,7 @@
 
 #include "mcswarm/core/geometry.hpp"
 #include "mcswarm/core/tick.hpp"
+#include "mcswarm/experiment/config.hpp"
 #include "mcswarm/radio/link_model.hpp"
 #include "mcswarm/radio/mac_protocol.hpp"
 
@@ -71,6 +76,17 @@ struct RadioExperimentConfig {
   /// Throws Error naming what is wrong (node count, periods, MAC and link settings).
   void validate() const;
 };
+
+/// The radio experiment that an experiment config describes: the nodes of [radio_experiment]
+/// (arena.robot_count of them), its link model, MAC, periods, duration and seed, validated. Throws
+/// Error naming the keys at fault, e.g. a positions file that cannot be read or has another number
+/// of nodes, periods that do not match the buffers, or a link model that needs an arena
+/// ("obstacle": the nodes stand in an empty plane).
+RadioExperimentConfig radio_experiment_config(const ExperimentConfig& config);
+
+/// parse_config and radio_experiment_config in one, with the latter's errors located like the
+/// config's own (at the file and line, or the flag, that set the keys they name).
+RadioExperimentConfig parse_radio_experiment_config(const ConfigSource& source);
 
 /// Order statistics of a set of latencies, in ticks; all 0 when there are none (count = 0).
 struct LatencySummary {
