@@ -95,7 +95,7 @@ TEST(Config, UnknownKeyNamesFileLineAndPathAndSuggestsTheNearest) {
   EXPECT_THAT(error_of(with_text("[[radio.mac.buffers]]\nname = \"position\"\nttl = 80\n")),
               HasSubstr("test.toml:3: unknown key 'radio.mac.buffers[0].ttl'"));
   EXPECT_THAT(error_of(with_text("[radioo]\n")), HasSubstr("unknown key 'radioo' (did you mean 'radio'?); valid keys at "
-                                                             "the top level: experiment, arena, radio, explorer, sweep"));
+                                                             "the top level: experiment, arena, radio, explorer, radio_experiment, sweep"));
   // Far from every key: no suggestion, but the list.
   EXPECT_EQ(error_of(with_text("[experiment]\nfrobnicate = 1\n")),
             "test.toml:2: unknown key 'experiment.frobnicate'; valid keys in [experiment]: duration_s, seed");

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/experiment/config.hpp"
 
 namespace mcswarm {
 namespace {
@@ -274,6 +275,109 @@ TEST(RadioExperiment, CsvHasOneRowPerBufferAndAsManyFieldsAsTheHeader) {
     }
     EXPECT_EQ(rows, 2);
   }
+}
+
+// ------------------------------------------------------------------------- from the experiment config
+
+ConfigSource builtin_with(std::vector<Override> overrides) {
+  ConfigSource source = builtin_config_source();
+  source.overrides = std::move(overrides);
+  return source;
+}
+
+TEST(RadioExperimentConfig, TheBuiltInConfigIsThePapersLineAndBuffers) {
+  const RadioExperimentConfig config = parse_radio_experiment_config(builtin_config_source());
+  EXPECT_EQ(config.positions, line_layout(10, 0.5));
+  EXPECT_EQ(describe_link(config.link), describe_link(PaperLinkModel::with_k(0.25)));
+  const auto* mac = std::get_if<MixedCriticalitySettings>(&config.mac);
+  ASSERT_NE(mac, nullptr);
+  ASSERT_EQ(mac->buffers.size(), 2u);
+  EXPECT_EQ(mac->buffers[0].name, "position");
+  EXPECT_EQ(mac->buffers[0].target_acks, 9u);
+  EXPECT_EQ(config.periods, (std::vector<Ticks>{Ticks(100), Ticks(100)}));
+  EXPECT_EQ(config.duration, seconds_to_ticks(1200));
+  EXPECT_EQ(config.seed, 1u);
+}
+
+TEST(RadioExperimentConfig, LayoutsPeriodsAndPositionsFileFromKeys) {
+  const RadioExperimentConfig grid = parse_radio_experiment_config(builtin_with(
+      {{"radio_experiment.layout", "\"grid\""}, {"radio_experiment.spacing", "0.3"}, {"arena.robot_count", "9"},
+       {"radio.mac.buffers", "[{name = \"a\", target_acks = 8}, {name = \"b\"}]"},
+       {"radio_experiment.period_ticks", "[7, 300]"}}));
+  EXPECT_EQ(grid.positions, grid_layout(9, 0.3));
+  EXPECT_EQ(grid.periods, (std::vector<Ticks>{Ticks(7), Ticks(300)}));
+  const RadioExperimentConfig circle =
+      parse_radio_experiment_config(builtin_with({{"radio_experiment.layout", "\"circle\""}, {"radio_experiment.radius", "2"}}));
+  EXPECT_EQ(circle.positions, circle_layout(10, 2.0));
+
+  const auto path = std::filesystem::temp_directory_path() / "mcswarm_radio_config_positions.csv";
+  std::ofstream(path) << "0,0\n0.3,0\n0,0.4\n";
+  const auto from_file = [&](std::string_view robots) {
+    return parse_radio_experiment_config(builtin_with({{"radio_experiment.layout", "\"file\""},
+                                                       {"radio_experiment.positions_file", toml_literal(SweepValue{path.string()})},
+                                                       {"arena.robot_count", std::string(robots), "--nodes 4"},
+                                                       {"radio.mac.buffers", "[{name = \"a\", target_acks = 2}]"}}));
+  };
+  EXPECT_EQ(from_file("3").positions, (std::vector<Vec2>{{0, 0}, {0.3, 0}, {0, 0.4}}));
+  EXPECT_THAT(error_of([&] { (void)from_file("4"); }),
+              HasSubstr("--nodes 4: radio_experiment.positions_file '" + path.string() +
+                        "' has 3 positions, but arena.robot_count is 4"));
+  std::filesystem::remove(path);
+  EXPECT_THAT(error_of([&] { (void)from_file("3"); }),
+              HasSubstr("radio_experiment.positions_file: " + path.string() + ": cannot open the positions file"));
+}
+
+TEST(RadioExperimentConfig, ErrorsNameTheKeysAndWhereTheyWereSet) {
+  const auto error = [](ConfigSource source) { return error_of([&] { (void)parse_radio_experiment_config(source); }); };
+  EXPECT_THAT(error(builtin_with({{"radio_experiment.period_ticks", "[100, 100, 100]", "--set period"}})),
+              HasSubstr("--set period: radio_experiment.period_ticks gives 3 periods for the 2 buffers"));
+  EXPECT_THAT(error(builtin_with({{"radio.link.model", "\"obstacle\"", "--link obstacle"}})),
+              HasSubstr("--link obstacle: radio.link.model = \"obstacle\" has nothing to attenuate"));
+  EXPECT_THAT(error(builtin_with({{"radio_experiment.layout", "\"file\""}})),
+              HasSubstr("radio_experiment.layout = \"file\" needs radio_experiment.positions_file"));
+  EXPECT_THAT(error({"[radio_experiment]\nspacing = 0.05\n", "mine.toml", {}}),
+              HasSubstr("nodes 0 and 1 are 0.05 m apart"));
+  EXPECT_THAT(error({"[radio_experiment]\nspacing = -1\n", "mine.toml", {}}),
+              HasSubstr("mine.toml:2: radio_experiment.spacing: -1 is out of range"));
+  // The exploration's runs do not read the table, so no sweep varies it.
+  EXPECT_THAT(error_of([] {
+                (void)parse_config({"[[sweep.axes]]\nkey = \"radio_experiment.spacing\"\nvalues = [0.5, 1.0]\n", "s.toml", {}});
+              }),
+              HasSubstr("s.toml:2: sweep.axes[0].key: 'radio_experiment.spacing' is a key of mcswarm radio"));
+}
+
+TEST(RadioExperimentConfig, ARunsIdentityDoesNotDependOnTheRadioExperiment) {
+  EXPECT_EQ(effective_config_text(builtin_with({{"radio_experiment.spacing", "2"}}), {}),
+            effective_config_text(builtin_config_source(), {}));
+}
+
+TEST(RadioExperiment, AirTightConfirmsAMessageWhenEveryCopyIsConfirmed) {
+  // Perfect links: every unicast copy is acknowledged, so every message that left its buffer was
+  // confirmed by all 9 copies; the counters count copies, the messages and receptions messages.
+  RadioExperimentConfig config = parse_radio_experiment_config(builtin_with(
+      {{"radio.link.model", "\"perfect\""}, {"radio.mac.protocol", "\"airtight\""},
+       {"radio_experiment.period_ticks", "[300, 300]"}, {"experiment.duration_s", "60"}}));
+  const RadioExperimentReport report = run_radio_experiment(config);
+  EXPECT_TRUE(report.confirms);
+  EXPECT_TRUE(report.counts_copies);
+  ASSERT_EQ(report.buffers.size(), 2u);
+  for (const BufferReport& b : report.buffers) {
+    EXPECT_EQ(b.messages, 10u * 20u) << b.name;  // 10 nodes, one message per 300 ticks for 6000 ticks
+    EXPECT_EQ(b.counters.queued, 9 * b.messages) << b.name;
+    EXPECT_EQ(b.counters.expired, 0u) << b.name;
+    EXPECT_EQ(b.counters.queued, b.counters.confirmed + b.pending) << b.name;
+    // Only the last message of each node can still be on its way at the end.
+    EXPECT_LE(b.received_by_all, b.messages) << b.name;
+    EXPECT_GE(b.received_by_all + 10, b.messages) << b.name;
+    EXPECT_DOUBLE_EQ(b.received_by_all_ratio(), static_cast<double>(b.received_by_all) / static_cast<double>(b.messages));
+  }
+  std::size_t confirmed = 0;
+  for (const RadioMessage& m : report.messages) confirmed += m.confirmed ? 1 : 0;
+  const std::uint64_t copies_confirmed = report.buffers[0].counters.confirmed + report.buffers[1].counters.confirmed;
+  // Every message whose 9 copies were confirmed, and none with a copy still pending.
+  EXPECT_LE(9 * confirmed, copies_confirmed);
+  EXPECT_GT(9 * confirmed + 9 * 2 * 10, copies_confirmed);
+  EXPECT_EQ(report.buffers[0].confirmation_latency.count + report.buffers[1].confirmation_latency.count, confirmed);
 }
 
 TEST(RadioExperiment, ReportTableShowsEveryBufferAndNode) {

@@ -858,8 +858,8 @@ const config_schema::Members<ExperimentConfig>& config_schema_root() {
     Members<ExperimentConfig> members = run_schema();
     members.push_back(section<ExperimentConfig, RadioExperimentSettings>(
         "radio_experiment",
-        "mcswarm radio: the static nodes and their traffic (the node count is arena.robot_count; the link, the MAC and "
-        "its buffers, the duration and the seed are the keys above); runs of the exploration ignore this table",
+        "the static nodes of `mcswarm radio` and their traffic (the node count is arena.robot_count; the link, the MAC "
+        "and its buffers, the duration and the seed are the keys above); runs of the exploration ignore this table",
         &ExperimentConfig::radio_experiment, declare_radio_experiment()));
     members.push_back(std::make_shared<SweepSection>());
     return members;

@@ -193,7 +193,7 @@ double BufferReport::delivery_ratio() const {
 }
 
 double BufferReport::received_by_all_ratio() const {
-  return counters.queued == 0 ? 0.0 : static_cast<double>(received_by_all) / static_cast<double>(counters.queued);
+  return messages == 0 ? 0.0 : static_cast<double>(received_by_all) / static_cast<double>(messages);
 }
 
 std::string describe_link(const LinkModel& link) {
@@ -218,20 +218,25 @@ struct MessageRecord {
   std::vector<bool> heard_by{};  // per node
   std::size_t heard_count = 0;
   std::optional<Tick> heard_by_all{};
-  std::optional<Tick> confirmed{};
+  std::uint32_t confirmed_copies = 0;  // AirTight confirms each unicast copy on its own
+  std::optional<Tick> confirmed{};     // the tick the last copy was confirmed
 };
 
 // Follows every message of a run, tick by tick, from what the state shows after each step.
 class MessageTracker {
  public:
-  explicit MessageTracker(std::size_t nodes) : records_(nodes) {}
+  /// `copies[i][b]`: the copies of a message of node i in buffer b that the MAC confirms one by one
+  /// (AirTight: one per recipient; the broadcast MACs: 1).
+  MessageTracker(std::size_t nodes, std::vector<std::vector<std::uint32_t>> copies)
+      : records_(nodes), copies_(std::move(copies)) {}
 
   void observe(const SimulationState& state) {
     const std::size_t n = records_.size();
     for (std::size_t i = 0; i < n; ++i) {
       if (const auto& settled = state.macs[i].last_settlement();
           settled && settled->outcome == Settlement::Outcome::kConfirmed) {
-        record(decode_traffic(settled->payload)).confirmed = settled->settle_tick;
+        MessageRecord& r = record(decode_traffic(settled->payload));
+        if (++r.confirmed_copies == copies_[i][r.buffer]) r.confirmed = settled->settle_tick;
       }
       if (const auto& message = state.messages[i]) {
         MessageRecord& r = record(decode_traffic(message->payload));
@@ -260,7 +265,23 @@ class MessageTracker {
     return records_[id.sender.index()][id.number];
   }
   std::vector<std::vector<MessageRecord>> records_;
+  std::vector<std::vector<std::uint32_t>> copies_;
 };
+
+// Per node and buffer, the copies of one message that the MAC confirms one by one.
+std::vector<std::vector<std::uint32_t>> confirmed_copies_per_message(const MacSettings& mac, std::size_t nodes) {
+  const std::size_t buffers = std::visit([](const auto& settings) { return settings.buffers.size(); }, mac);
+  std::vector<std::vector<std::uint32_t>> copies(nodes, std::vector<std::uint32_t>(buffers, 1));
+  if (const auto* airtight = std::get_if<AirTightSettings>(&mac)) {
+    for (std::size_t i = 0; i < nodes; ++i) {
+      for (std::size_t b = 0; b < buffers; ++b) {
+        const std::optional<NodeId>& recipient = airtight->buffers[b].recipient;
+        copies[i][b] = !recipient ? static_cast<std::uint32_t>(nodes - 1) : recipient->index() == i ? 0 : 1;
+      }
+    }
+  }
+  return copies;
+}
 
 // Static nodes as robots of an arena without walls or obstacles.
 Arena static_node_arena(const std::vector<Vec2>& positions) {
@@ -300,7 +321,7 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
   settings.mac = config.mac;
   settings.controller = std::make_shared<TrafficControllerFactory>(config.periods);
   Simulation simulation(settings, static_node_arena(config.positions));
-  MessageTracker tracker(n);
+  MessageTracker tracker(n, confirmed_copies_per_message(config.mac, n));
   simulation.add_observer(Ticks(1), [&](const SimulationSpec&, const SimulationState& state) { tracker.observe(state); });
   simulation.run();
 
@@ -309,7 +330,9 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
   RadioExperimentReport report;
   report.link_description = describe_link(config.link);
   report.mac_name = std::string(macs.front().name());
-  report.confirms = std::holds_alternative<MixedCriticalitySettings>(config.mac);
+  report.confirms = std::holds_alternative<MixedCriticalitySettings>(config.mac) ||
+                    std::holds_alternative<AirTightSettings>(config.mac);
+  report.counts_copies = std::holds_alternative<AirTightSettings>(config.mac);
   report.duration = config.duration;
   report.seed = config.seed;
   report.collisions = simulation.state().medium.collisions();
@@ -318,11 +341,13 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
   std::vector<std::vector<double>> confirmation(buffer_count);
   std::vector<std::vector<double>> reception(buffer_count);
   std::vector<std::uint64_t> received_by_all(buffer_count, 0);
+  std::vector<std::uint64_t> messages(buffer_count, 0);
   std::vector<std::uint64_t> heard(n, 0);
   std::vector<std::uint64_t> audible(n, 0);  // messages node i could have heard (sent by others)
   for (std::size_t sender = 0; sender < n; ++sender) {
     for (const MessageRecord& record : tracker.records()[sender]) {
       if (!record.accepted) continue;
+      ++messages[record.buffer];
       report.messages.push_back({.sender = static_cast<std::uint16_t>(sender),
                                  .buffer = record.buffer,
                                  .queued = record.queued,
@@ -356,6 +381,7 @@ RadioExperimentReport run_radio_experiment(const RadioExperimentConfig& config) 
       buffer.pending = buffer.counters.queued - buffer.counters.confirmed - buffer.counters.expired - buffer.counters.flushed;
     }
     buffer.confirmation_latency = summarise(std::move(confirmation[b]));
+    buffer.messages = messages[b];
     buffer.received_by_all = received_by_all[b];
     buffer.reception_latency = summarise(std::move(reception[b]));
     report.buffers.push_back(std::move(buffer));
@@ -433,6 +459,10 @@ std::string format_radio_report(const RadioExperimentReport& report) {
     }
   }
 
+  if (report.counts_copies) {
+    out += "  (queued ... pending count unicast copies, one per recipient; a message is confirmed, and its latency "
+           "ends, when its last copy is)\n";
+  }
   out += "\nPer buffer, at the receivers (latency: queue -> the last peer's first reception, in ticks):\n";
   out += fmt::format("  {:<10} {:>15} {:>6}  {:<34}\n", "buffer", "received by all", "ratio", "latency median / p95 / max");
   for (const BufferReport& b : report.buffers) {

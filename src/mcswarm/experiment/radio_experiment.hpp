@@ -100,13 +100,14 @@ struct BufferReport {
   std::string name;
   std::optional<BufferSettings> settings{};  ///< criticality, TTL, acks (mixed-criticality only)
   Ticks period{0};
-  BufferCounters counters{};                 ///< summed over the nodes
-  std::uint64_t pending = 0;                 ///< still queued at the end (mixed-criticality)
-  LatencySummary confirmation_latency{};     ///< queue -> removed as confirmed, at the sender
+  BufferCounters counters{};                 ///< summed over the nodes (AirTight: unicast copies)
+  std::uint64_t messages = 0;                ///< messages the MAC accepted (AirTight: each as one copy per recipient)
+  std::uint64_t pending = 0;                 ///< still queued at the end (the MACs that confirm)
+  LatencySummary confirmation_latency{};     ///< queue -> removed as confirmed (AirTight: its last copy), at the sender
   std::uint64_t received_by_all = 0;         ///< messages every other node received at least once
   LatencySummary reception_latency{};        ///< queue -> the last peer's first reception
 
-  /// Confirmed messages per accepted message (0 if none were queued).
+  /// Confirmed messages (AirTight: copies) per accepted one (0 if none were queued).
   [[nodiscard]] double delivery_ratio() const;
   /// Messages received by every peer per accepted message (0 if none were queued).
   [[nodiscard]] double received_by_all_ratio() const;
@@ -125,13 +126,14 @@ struct RadioMessage {
   std::uint16_t sender = 0;
   std::uint8_t buffer = 0;
   Tick queued{};
-  std::optional<Tick> confirmed{};  ///< nullopt: expired, flushed or still queued at the end
+  std::optional<Tick> confirmed{};  ///< nullopt: expired, flushed or still queued at the end (AirTight: a copy of it)
 };
 
 struct RadioExperimentReport {
   std::string link_description;    ///< e.g. "paper (pdr_max 0.95, d0 0.5 m, k 0.25 /m)"
   std::string mac_name;
-  bool confirms = false;           ///< whether the MAC confirms messages (mixed-criticality)
+  bool confirms = false;           ///< whether the MAC confirms messages (mixed-criticality, AirTight)
+  bool counts_copies = false;      ///< whether the buffer counters count unicast copies (AirTight)
   Ticks duration{0};
   std::uint64_t seed = 0;
   std::vector<BufferReport> buffers;
