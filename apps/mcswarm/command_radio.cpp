@@ -7,6 +7,7 @@
 // Flags that belong to an alternative (--k to the paper's link model, --repeats to the naive
 // broadcast, --spacing to the line and grid layouts) are refused when another one is selected,
 // which the key table says. This file checks the flags, builds the overrides and prints the report.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>

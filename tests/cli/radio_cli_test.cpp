@@ -1,6 +1,7 @@
 // Tests of `mcswarm radio` (apps/mcswarm/command_radio.cpp) and `mcswarm list`
-// (apps/mcswarm/command_list.cpp), run as a program: tables, the CSV file, flags that do not fit
-// together, bad files and specs, and help.
+// (apps/mcswarm/command_list.cpp), run as a program: tables, the CSV file, the experiment config
+// (--config, --set) giving the former flags' results, the flags as shorthands for keys, other link
+// models and MACs, flags that do not fit together, bad files and specs, and help.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -8,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "cli_runner.hpp"

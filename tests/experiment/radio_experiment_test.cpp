@@ -1,5 +1,6 @@
 // Tests of experiment/radio_experiment: layouts, the positions file, traffic specs, exact numbers
-// for a loss-free run, laws of lossy runs (determinism, HI grows with distance), and the outputs.
+// for a loss-free run, laws of lossy runs (determinism, HI grows with distance), the outputs, and
+// the set-up from the experiment config (radio_experiment_config) with its located errors.
 #include "mcswarm/experiment/radio_experiment.hpp"
 
 #include <gmock/gmock.h>
