@@ -240,6 +240,14 @@ TEST(RadioCli, ConfigShowHasTheRadioExperimentTable) {
   EXPECT_THAT(result.out, HasSubstr("[radio_experiment]\nlayout = \"circle\"\nradius = 1.0\nperiod_ticks = 100\n"));
 }
 
+TEST(ListCli, ListsTheNodeLayoutsOfTheRadioExperiment) {
+  const auto result = run_mcswarm({"list", "--set", "radio_experiment.layout=circle", "--set", "radio_experiment.radius=3"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_THAT(result.out, HasSubstr("Node layouts of mcswarm radio (radio_experiment.layout):\n  line "));
+  EXPECT_THAT(result.out, HasSubstr("* circle "));
+  EXPECT_THAT(result.out, HasSubstr("radius = 3.0 m"));
+}
+
 TEST(ListCli, ListsEveryExtensionPointWithDefaults) {
   const auto result = run_mcswarm({"list"});
   ASSERT_EQ(result.exit_code, 0) << result.err;

@@ -175,7 +175,7 @@ std::string config_reference_markdown() {
 std::string extension_list_text(const ConfigSource& source) {
   const std::vector<ConfigKeyInfo>& rows = config_key_table();
   TomlWriter current;  // the config as given, which must be valid
-  config_schema::write_members(current, run_schema(), parse_config(source));
+  config_schema::write_members(current, config_schema_root(), parse_config(source));
   std::string out;
   for (const ConfigKeyInfo& choice : rows) {
     if (choice.kind != Kind::kChoice || choice.title.empty()) continue;
@@ -195,7 +195,7 @@ std::string extension_list_text(const ConfigSource& source) {
                                               fmt::format("mcswarm list: {} = \"{}\"", choice.path, alternative.value));
       TomlWriter writer;
       try {
-        config_schema::write_members(writer, run_schema(), parse_config(with_alternative));
+        config_schema::write_members(writer, config_schema_root(), parse_config(with_alternative));
       } catch (const Error& e) {
         out += fmt::format("      (cannot be selected with this config: {})\n", e.what());
         continue;

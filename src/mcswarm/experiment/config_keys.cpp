@@ -760,7 +760,7 @@ Members<RadioExperimentSettings> declare_radio_experiment() {
                               {"m", "distance between neighbours (nodes stand at least two body radii apart)"});
   return {
       choice<R, R>(
-          "layout", "",
+          "layout", "Node layouts of mcswarm radio",
           "where the nodes stand (arena.robot_count of them, no walls); every node is a Pi-Puck body",
           &itself<R>,
           {enum_alternative<R, NodeLayout>("line", "node i at (i * spacing, 0)", &R::layout, NodeLayout::kLine, {spacing}),

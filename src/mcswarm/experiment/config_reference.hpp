@@ -42,9 +42,9 @@ struct ConfigKeyInfo {
 /// docs/config.md: the reference of every key, generated from the table (`mcswarm config docs`).
 [[nodiscard]] std::string config_reference_markdown();
 
-/// `mcswarm list`: every extension point (link models, MAC protocols, cohesion policies), its
-/// alternatives, and for each the values of its keys that a run of `source` would use if it were
-/// selected (the selected one is marked).
+/// `mcswarm list`: every extension point (link models, MAC protocols, cohesion policies, the node
+/// layouts of `mcswarm radio`), its alternatives, and for each the values of its keys that a run of
+/// `source` would use if it were selected (the selected one is marked).
 [[nodiscard]] std::string extension_list_text(const ConfigSource& source);
 
 }  // namespace mcswarm
