@@ -1,7 +1,8 @@
 // The configuration of an experiment: everything a run depends on, read strictly from TOML.
 //
 // `ExperimentConfig` gathers the settings structs of every module (arena generator, link model,
-// MAC, explorer, cohesion policy) plus the run's duration, seed and the sweep axes. Every key is
+// MAC, explorer, cohesion policy) plus the run's duration, seed, the sweep axes and the set-up of
+// `mcswarm radio` ([radio_experiment], which runs do not read). Every key is
 // declared once, in the key table (config_keys.cpp): its type, unit, default, range and meaning.
 // The defaults are the paper's experiment as the reference code runs it; `configs/paper.toml` adds
 // the paper's study (the sweep) and is compiled into the program (`builtin_config_text()`), so the
