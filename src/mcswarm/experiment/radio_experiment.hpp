@@ -126,7 +126,7 @@ struct RadioMessage {
   std::uint16_t sender = 0;
   std::uint8_t buffer = 0;
   Tick queued{};
-  std::optional<Tick> confirmed{};  ///< nullopt: expired, flushed or still queued at the end (AirTight: a copy of it)
+  std::optional<Tick> confirmed{};  ///< AirTight: its last copy; nullopt: expired, flushed or still queued at the end
 };
 
 struct RadioExperimentReport {
