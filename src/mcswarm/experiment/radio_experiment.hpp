@@ -1,6 +1,10 @@
 // A protocol-only experiment: static radio nodes, periodic traffic, no exploring robots.
 //
-// `mcswarm radio` runs this. It places N nodes (on a line, on a circle, or from a file), gives
+// `mcswarm radio` runs this, set up from the experiment config like every other command
+// (`radio_experiment_config`): arena.robot_count nodes placed as [radio_experiment] says, the link
+// model radio.link, the MAC and its buffers radio.mac, a queueing period per buffer from
+// [radio_experiment], experiment.duration_s and experiment.seed. It places N nodes (on a line, a
+// grid, a circle, or from a file), gives
 // every node the same MAC and every buffer a queueing period, and runs the simulation's own tick
 // (sim/simulation.hpp) with the nodes as Pi-Puck bodies that stand still in an arena without walls
 // and a TrafficController (app/traffic_controller.hpp) as their application; an observer follows
@@ -35,6 +39,7 @@
 
 #include "mcswarm/core/geometry.hpp"
 #include "mcswarm/core/tick.hpp"
+#include "mcswarm/experiment/config.hpp"
 #include "mcswarm/radio/link_model.hpp"
 #include "mcswarm/radio/mac_protocol.hpp"
 
@@ -72,6 +77,17 @@ struct RadioExperimentConfig {
   void validate() const;
 };
 
+/// The radio experiment that an experiment config describes: the nodes of [radio_experiment]
+/// (arena.robot_count of them), its link model, MAC, periods, duration and seed, validated. Throws
+/// Error naming the keys at fault, e.g. a positions file that cannot be read or has another number
+/// of nodes, periods that do not match the buffers, or a link model that needs an arena
+/// ("obstacle": the nodes stand in an empty plane).
+RadioExperimentConfig radio_experiment_config(const ExperimentConfig& config);
+
+/// parse_config and radio_experiment_config in one, with the latter's errors located like the
+/// config's own (at the file and line, or the flag, that set the keys they name).
+RadioExperimentConfig parse_radio_experiment_config(const ConfigSource& source);
+
 /// Order statistics of a set of latencies, in ticks; all 0 when there are none (count = 0).
 struct LatencySummary {
   std::size_t count = 0;
@@ -84,13 +100,14 @@ struct BufferReport {
   std::string name;
   std::optional<BufferSettings> settings{};  ///< criticality, TTL, acks (mixed-criticality only)
   Ticks period{0};
-  BufferCounters counters{};                 ///< summed over the nodes
-  std::uint64_t pending = 0;                 ///< still queued at the end (mixed-criticality)
-  LatencySummary confirmation_latency{};     ///< queue -> removed as confirmed, at the sender
+  BufferCounters counters{};                 ///< summed over the nodes (AirTight: unicast copies)
+  std::uint64_t messages = 0;                ///< messages the MAC accepted (AirTight: each as one copy per recipient)
+  std::uint64_t pending = 0;                 ///< still queued at the end (the MACs that confirm)
+  LatencySummary confirmation_latency{};     ///< queue -> removed as confirmed (AirTight: its last copy), at the sender
   std::uint64_t received_by_all = 0;         ///< messages every other node received at least once
   LatencySummary reception_latency{};        ///< queue -> the last peer's first reception
 
-  /// Confirmed messages per accepted message (0 if none were queued).
+  /// Confirmed messages (AirTight: copies) per accepted one (0 if none were queued).
   [[nodiscard]] double delivery_ratio() const;
   /// Messages received by every peer per accepted message (0 if none were queued).
   [[nodiscard]] double received_by_all_ratio() const;
@@ -109,13 +126,14 @@ struct RadioMessage {
   std::uint16_t sender = 0;
   std::uint8_t buffer = 0;
   Tick queued{};
-  std::optional<Tick> confirmed{};  ///< nullopt: expired, flushed or still queued at the end
+  std::optional<Tick> confirmed{};  ///< AirTight: its last copy; nullopt: expired, flushed or still queued at the end
 };
 
 struct RadioExperimentReport {
   std::string link_description;    ///< e.g. "paper (pdr_max 0.95, d0 0.5 m, k 0.25 /m)"
   std::string mac_name;
-  bool confirms = false;           ///< whether the MAC confirms messages (mixed-criticality)
+  bool confirms = false;           ///< whether the MAC confirms messages (mixed-criticality, AirTight)
+  bool counts_copies = false;      ///< whether the buffer counters count unicast copies (AirTight)
   Ticks duration{0};
   std::uint64_t seed = 0;
   std::vector<BufferReport> buffers;
