@@ -40,6 +40,7 @@ import os
 import sqlite3
 import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import compare_studies  # noqa: E402  (the findings, stated once)
@@ -73,8 +74,8 @@ VARIANTS = {
                   "radio.link.tx_power_dbm"),
     "obstacle": ('[radio.link]\nmodel = "obstacle"\nshadowing_sigma_db = 4.0\nobstacle_loss_db = 6.0\n',
                  tx_power_axis, "radio.link.tx_power_dbm"),
-    "gilbert-elliott": ('[radio.link]\nmodel = "gilbert-elliott"\nmean_good_s = 10.0\nmean_bad_s = 0.5\n'
-                        'bad_pdr_factor = 0.0\n', k_axis, "radio.link.k"),
+    "gilbert-elliott": ('[radio.link]\nmodel = "gilbert-elliott"\npdr_max = 1.0\nmean_good_s = 19.0\n'
+                        'mean_bad_s = 1.0\nbad_pdr_factor = 0.0\n', k_axis, "radio.link.k"),
     "airtight": ('[radio.mac]\nprotocol = "airtight"\n', k_axis, "radio.link.k"),
     "flooding": ('[radio.mac]\nprotocol = "flooding"\n', k_axis, "radio.link.k"),
 }
@@ -92,8 +93,11 @@ def run_sweep(mcswarm, out, variant, arenas, duration, jobs):
         f.write(config_text(variant, arenas, duration))
     db = os.path.join(out, f"{variant}.sqlite")
     print(f"{variant}: mcswarm sweep --config {config} --db {db} --jobs {jobs}", flush=True)
-    return subprocess.run([mcswarm, "sweep", "--config", config, "--db", db, "--jobs", str(jobs)],
-                          check=False).returncode == 0
+    start = time.monotonic()
+    ok = subprocess.run([mcswarm, "sweep", "--config", config, "--db", db, "--jobs", str(jobs)],
+                        check=False).returncode == 0
+    print(f"{variant}: sweep took {time.monotonic() - start:.0f} s of wall time", flush=True)
+    return ok
 
 
 def read_samples(db, range_key, np):
@@ -137,8 +141,8 @@ def findings_report(results, np):
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True, help="directory for the configs, stores and findings.md")
-    parser.add_argument("--arenas", type=int, default=25, help="arenas (seeds) 1..N per cell (default 25)")
-    parser.add_argument("--duration", type=int, default=600, help="simulated seconds per run (>= 600; default 600)")
+    parser.add_argument("--arenas", type=int, default=100, help="arenas (seeds) 1..N per cell (default 100)")
+    parser.add_argument("--duration", type=int, default=1200, help="simulated seconds per run (>= 600; default 1200)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--mcswarm", default="build/release/apps/mcswarm/mcswarm")
     parser.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of: " + ", ".join(VARIANTS))
