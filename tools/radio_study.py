@@ -3,29 +3,33 @@
 
 Run it with Debian's Python (python3-numpy, python3-scipy), from the repository root:
 
-    /usr/bin/python3 tools/radio_study.py --out results/radio_study [--arenas 25] [--duration 600]
-        [--jobs 2] [--mcswarm build/release/apps/mcswarm/mcswarm] [--variants paper,shadowing,...]
+    /usr/bin/python3 tools/radio_study.py --out DIR [--arenas 100] [--duration 1200] [--jobs 2]
+        [--mcswarm build/release/apps/mcswarm/mcswarm] [--variants paper,shadowing,...]
 
-Each variant is the paper's study (4 cohesion policies x 4 radio ranges x arenas 1..N) with one
-thing changed, run by `mcswarm sweep` into its own result store (<out>/<variant>.sqlite; a rerun
-resumes it). The radio range is the paper's k in {1/8, 1/4, 1/2, 1} wherever the link model is the
-paper's. The log-distance models have no k; their range is set by the transmit power instead,
-matched to each k by the distance at which the PDR falls to half the paper's pdr_max (0.475):
+Each variant is the paper's study (4 cohesion policies x 4 radio ranges x arenas 1..N, by default
+the paper's 100 arenas and 1200 s) with one thing changed, run by `mcswarm sweep` into its own
+result store (DIR/<variant>.sqlite; a rerun resumes it, and a rerun with more arenas grows it).
+The radio range is the paper's k in {1/8, 1/4, 1/2, 1} wherever the link model has the paper's
+law. The log-distance models have no k; their range is set by the transmit power instead, matched
+to each k by the distance at which the PDR falls to half the paper's pdr_max (0.475):
 d = 0.5 + 1/k = 8.5, 4.5, 2.5 and 1.5 m. Without shadowing the log-distance model's PDR is 0.475
 at an SNR of -1.582 dB (32-byte frames), so P_tx = -1.582 - (-95) + 40.05 + 40 log10(d) dBm:
--19.4, -30.4, -40.6 and -49.5 dBm. Each level is then labelled with its k, and the findings are
-checked exactly as tools/compare_studies.py checks them (its check_findings: medians at 300 and
-600 s; "a > b" at both times, "a ~ b" closer to each other than to any other policy, "a >> b" at
-least 10 points apart).
+-19.4, -30.4, -40.6 and -49.5 dBm. Each level is then labelled with its k (run_k), and the
+findings are checked exactly as tools/compare_studies.py checks them (its check_findings: medians
+at 300 and 600 s; "a > b" at both times, "a ~ b" closer to each other than to any other policy,
+"a >> b" at least 10 points apart).
 
-Variants:
-  paper             the paper's radio and MAC (the reference for this reduced study)
+Variants (DESCRIPTIONS; the config tables in VARIANTS):
+  paper             the paper's radio and MAC (the reference)
   shadowing         log-distance path loss with 4 dB log-normal shadowing (correlated over 1 m and
                     5 s) and the 802.15.4 O-QPSK curve
   obstacle          the same plus 6 dB per obstacle on the line of sight (the arena's walls
                     enclose the robots and so are never crossed)
-  gilbert-elliott   the paper's law with bursts: a two-state channel per pair, mean 10 s good and
-                    0.5 s bad (nothing arrives in a burst)
+  gilbert-elliott   the paper's law with bursts: a two-state channel per pair, mean 19 s good and
+                    1 s bad (nothing arrives in a burst; the burst outlasts a position's 0.8 s TTL),
+                    with pdr_max 1.0 in the good state: the long-run PDR is then
+                    1.0 * (1 - 1/20) / (1 + (k (d - d0))^2), exactly the paper's at every distance
+                    and k (gilbert_elliott_link.hpp), so only the losses' timing differs
   airtight          the paper's radio, AirTight's unicast MAC (one copy to every peer)
   flooding          the paper's radio, Glossy/LWB-style flooding (no acks: never in HI, so mixed
                     criticality never applies cohesion)
@@ -41,6 +45,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import compare_studies  # noqa: E402  (the findings, stated once)
@@ -81,6 +86,16 @@ VARIANTS = {
 }
 
 
+DESCRIPTIONS = {
+    "paper": "the paper's radio and protocol",
+    "shadowing": "log-distance path loss, 4 dB correlated shadowing, O-QPSK; P_tx matched to each k",
+    "obstacle": "as shadowing, plus 6 dB per obstacle on the line of sight",
+    "gilbert-elliott": "the paper's mean PDR in bursts: 19 s good, 1 s bad (nothing arrives)",
+    "airtight": "the paper's radio, AirTight's unicast MAC",
+    "flooding": "the paper's radio, Glossy/LWB-style flooding",
+}
+
+
 def config_text(variant, arenas, duration):
     tables, range_axis, _ = VARIANTS[variant]
     return (f"# {variant}: written by tools/radio_study.py\n[experiment]\nduration_s = {duration}\n\n{tables}\n"
@@ -100,42 +115,93 @@ def run_sweep(mcswarm, out, variant, arenas, duration, jobs):
     return ok
 
 
-def read_samples(db, range_key, np):
-    """{(policy, k, time_s): coverage array}, the range axis' values mapped to the paper's k."""
+def config_value(config, dotted_key):
+    """The value at `dotted_key` (e.g. "radio.link.k") of a parsed TOML config."""
+    value = config
+    for part in dotted_key.split("."):
+        value = value[part]
+    return value
+
+
+def run_k(db, range_key):
+    """{run_id: the paper's k of that run}: the run's range axis value (read from the config the store keeps
+    for every run) mapped to the k it stands for. The store's own k column holds the paper law's k only,
+    and 0 for a link model without one (log-distance, obstacle, gilbert-elliott)."""
     levels = PAPER_KS if range_key == "radio.link.k" else MATCHED_TX_POWER_DBM
     to_k = {round(float(level), 9): k for level, k in zip(levels, PAPER_KS)}
     connection = sqlite3.connect(db)
     try:
+        rows = connection.execute("SELECT run_id, config FROM runs").fetchall()
+    finally:
+        connection.close()
+    return {run_id: to_k[round(float(config_value(tomllib.loads(config), range_key)), 9)] for run_id, config in rows}
+
+
+def read_samples(db, range_key, np):
+    """{(policy, k, time_s): coverage array} at the times compare_studies reads."""
+    k_of = run_k(db, range_key)
+    connection = sqlite3.connect(db)
+    try:
+        placeholders = ", ".join("?" for _ in compare_studies.TIMES_S)
         rows = connection.execute(
-            "SELECT r.policy, a.value, s.time_s, s.coverage FROM runs AS r"
-            " JOIN assignments AS a ON a.run_id = r.run_id AND a.key = ?"
-            " JOIN series AS s ON s.run_id = r.run_id WHERE s.time_s IN (95, 300, 600, 1200)", (range_key,)).fetchall()
+            "SELECT r.run_id, r.policy, s.time_s, s.coverage FROM runs AS r JOIN series AS s ON s.run_id = r.run_id"
+            f" WHERE s.time_s IN ({placeholders})", compare_studies.TIMES_S).fetchall()
     finally:
         connection.close()
     samples = {}
-    for policy, level, time_s, coverage in rows:
-        k = to_k[round(float(level), 9)]
-        samples.setdefault((policy, compare_studies.k_key(k), int(round(time_s))), []).append(float(coverage))
+    for run_id, policy, time_s, coverage in rows:
+        samples.setdefault((policy, compare_studies.k_key(k_of[run_id]), int(round(time_s))), []).append(float(coverage))
     return {cell: np.array(values) for cell, values in samples.items()}
 
 
-def findings_report(results, np):
-    lines = ["| k | the paper | " + " | ".join(results) + " |", "|---|---|" + "---|" * len(results)]
+def ranking(study, k):
+    """The policies best first by their mean of the two findings' medians, each with "m300 / m600"."""
+    times = compare_studies.FINDING_TIMES_S
+    medians = {p: [study.median(p, k, t) for t in times] for p in POLICIES}
+    order = sorted(POLICIES, key=lambda p: -sum(medians[p]))
+    return ", ".join(f"{p} {' / '.join(f'{m:.3f}' for m in medians[p])}" for p in order)
+
+
+def run_costs(db):
+    """(runs, mean and total CPU seconds of one run) of a store: the runs' own wall_seconds, each run being
+    single-threaded."""
+    connection = sqlite3.connect(db)
+    try:
+        count, total = connection.execute("SELECT count(*), sum(wall_seconds) FROM runs").fetchone()
+    finally:
+        connection.close()
+    return count, total / count, total
+
+
+def findings_report(results, costs):
+    """Markdown: the verdict table, then per variant and k the verdict, the ranking and every failed condition,
+    then the medians and the cost of the runs."""
     checks = {variant: compare_studies.check_findings(study) for variant, study in results.items()}
     first = next(iter(checks.values()))
+    lines = ["| k | the paper's finding | " + " | ".join(results) + " |", "|---|---|" + "---|" * len(results)]
     for i, (k, words, _) in enumerate(first):
-        cells = []
-        for variant in results:
-            failures = checks[variant][i][2]
-            cells.append("holds" if not failures else "fails: " + "; ".join(failures))
+        cells = ["holds" if not checks[v][i][2] else f"fails ({len(checks[v][i][2])})" for v in results]
         lines.append(f"| {K_LABELS[k]} | {words} | " + " | ".join(cells) + " |")
-    medians = ["", "Median coverage at 300 s / 600 s:", "",
-               "| variant | k | " + " | ".join(POLICIES) + " |", "|---|---|" + "---|" * len(POLICIES)]
+    lines += ["", "(n): the number of the finding's conditions that fail.", ""]
+    times = " / ".join(f"{t} s" for t in compare_studies.FINDING_TIMES_S)
+    for variant, study in results.items():
+        lines += [f"### {variant}", "", f"| k | verdict | median coverage at {times}, best first (by their mean) | failed conditions |",
+                  "|---|---|---|---|"]
+        for k, _, failures in checks[variant]:
+            verdict = "holds" if not failures else "fails"
+            lines.append(f"| {K_LABELS[k]} | {verdict} | {ranking(study, k)} | {'; '.join(failures) or '-'} |")
+        lines.append("")
+    lines += [f"Median coverage at {times}:", "",
+              "| variant | k | " + " | ".join(POLICIES) + " |", "|---|---|" + "---|" * len(POLICIES)]
     for variant, study in results.items():
         for k in PAPER_KS:
-            values = [f"{study.median(p, k, 300):.3f} / {study.median(p, k, 600):.3f}" for p in POLICIES]
-            medians.append(f"| {variant} | {K_LABELS[k]} | " + " | ".join(values) + " |")
-    return "\n".join(lines + medians) + "\n"
+            values = [" / ".join(f"{study.median(p, k, t):.3f}" for t in compare_studies.FINDING_TIMES_S)
+                      for p in POLICIES]
+            lines.append(f"| {variant} | {K_LABELS[k]} | " + " | ".join(values) + " |")
+    lines += ["", "| variant | runs | wall seconds per run (mean, the store's wall_seconds) | in all |", "|---|---|---|---|"]
+    for variant, (count, mean, total) in costs.items():
+        lines.append(f"| {variant} | {count} | {mean:.3f} | {total:.0f} |")
+    return "\n".join(lines) + "\n"
 
 
 def main(argv):
@@ -153,14 +219,15 @@ def main(argv):
         parser.error(f"unknown variants {unknown}" if unknown else "need variants, --arenas >= 1, --duration >= 600")
     np, _ = compare_studies.import_packages()
     os.makedirs(args.out, exist_ok=True)
-    results = {}
+    results, costs = {}, {}
     for variant in variants:
         if not run_sweep(args.mcswarm, args.out, variant, args.arenas, args.duration, args.jobs):
             print(f"{variant}: the sweep failed", file=sys.stderr)
             return 1
-        samples = read_samples(os.path.join(args.out, f"{variant}.sqlite"), VARIANTS[variant][2], np)
-        results[variant] = compare_studies.Study(variant, samples, np)
-    report = findings_report(results, np)
+        db = os.path.join(args.out, f"{variant}.sqlite")
+        results[variant] = compare_studies.Study(variant, read_samples(db, VARIANTS[variant][2], np), np)
+        costs[variant] = run_costs(db)
+    report = findings_report(results, costs)
     with open(os.path.join(args.out, "findings.md"), "w", encoding="utf-8") as f:
         f.write(report)
     print(report)
