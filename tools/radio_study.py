@@ -3,8 +3,8 @@
 
 Run it with Debian's Python (python3-numpy, python3-scipy), from the repository root:
 
-    /usr/bin/python3 tools/radio_study.py --out DIR [--arenas 100] [--duration 1200] [--jobs 2]
-        [--mcswarm build/release/apps/mcswarm/mcswarm] [--variants paper,shadowing,...]
+    /usr/bin/python3 tools/radio_study.py --out DIR [--arenas 100] [--arenas-of VARIANT=N ...]
+        [--duration 1200] [--jobs 2] [--mcswarm build/release/apps/mcswarm/mcswarm] [--variants paper,shadowing,...]
 
 Each variant is the paper's study (4 cohesion policies x 4 radio ranges x arenas 1..N, by default
 the paper's 100 arenas and 1200 s) with one thing changed, run by `mcswarm sweep` into its own
@@ -137,15 +137,15 @@ def run_k(db, range_key):
     return {run_id: to_k[round(float(config_value(tomllib.loads(config), range_key)), 9)] for run_id, config in rows}
 
 
-def read_samples(db, range_key, np):
-    """{(policy, k, time_s): coverage array} at the times compare_studies reads."""
+def read_samples(db, range_key, arenas, np):
+    """{(policy, k, time_s): coverage array} of the runs of arenas 1..`arenas`, at the times compare_studies reads."""
     k_of = run_k(db, range_key)
     connection = sqlite3.connect(db)
     try:
         placeholders = ", ".join("?" for _ in compare_studies.TIMES_S)
         rows = connection.execute(
             "SELECT r.run_id, r.policy, s.time_s, s.coverage FROM runs AS r JOIN series AS s ON s.run_id = r.run_id"
-            f" WHERE s.time_s IN ({placeholders})", compare_studies.TIMES_S).fetchall()
+            f" WHERE r.seed BETWEEN 1 AND ? AND s.time_s IN ({placeholders})", [arenas] + compare_studies.TIMES_S).fetchall()
     finally:
         connection.close()
     samples = {}
@@ -162,12 +162,12 @@ def ranking(study, k):
     return ", ".join(f"{p} {' / '.join(f'{m:.3f}' for m in medians[p])}" for p in order)
 
 
-def run_costs(db):
-    """(runs, mean and total CPU seconds of one run) of a store: the runs' own wall_seconds, each run being
-    single-threaded."""
+def run_costs(db, arenas):
+    """(runs, mean and total wall seconds of one run) of the runs of arenas 1..`arenas` (the store's wall_seconds)."""
     connection = sqlite3.connect(db)
     try:
-        count, total = connection.execute("SELECT count(*), sum(wall_seconds) FROM runs").fetchone()
+        count, total = connection.execute("SELECT count(*), sum(wall_seconds) FROM runs WHERE seed BETWEEN 1 AND ?",
+                                           (arenas,)).fetchone()
     finally:
         connection.close()
     return count, total / count, total
@@ -208,6 +208,8 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True, help="directory for the configs, stores and findings.md")
     parser.add_argument("--arenas", type=int, default=100, help="arenas (seeds) 1..N per cell (default 100)")
+    parser.add_argument("--arenas-of", action="append", default=[], metavar="VARIANT=N",
+                        help="arenas 1..N for one variant instead of --arenas (repeatable), e.g. for the costlier models")
     parser.add_argument("--duration", type=int, default=1200, help="simulated seconds per run (>= 600; default 1200)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--mcswarm", default="build/release/apps/mcswarm/mcswarm")
@@ -217,16 +219,22 @@ def main(argv):
     unknown = [v for v in variants if v not in VARIANTS]
     if unknown or not variants or args.arenas < 1 or args.duration < 600:
         parser.error(f"unknown variants {unknown}" if unknown else "need variants, --arenas >= 1, --duration >= 600")
+    arenas = {variant: args.arenas for variant in variants}
+    for assignment in args.arenas_of:
+        variant, _, count = assignment.partition("=")
+        if variant not in VARIANTS or not count.isdigit() or int(count) < 1:
+            parser.error(f"--arenas-of {assignment}: expected VARIANT=N with a variant of {', '.join(VARIANTS)} and N >= 1")
+        arenas[variant] = int(count)
     np, _ = compare_studies.import_packages()
     os.makedirs(args.out, exist_ok=True)
     results, costs = {}, {}
     for variant in variants:
-        if not run_sweep(args.mcswarm, args.out, variant, args.arenas, args.duration, args.jobs):
+        if not run_sweep(args.mcswarm, args.out, variant, arenas[variant], args.duration, args.jobs):
             print(f"{variant}: the sweep failed", file=sys.stderr)
             return 1
         db = os.path.join(args.out, f"{variant}.sqlite")
-        results[variant] = compare_studies.Study(variant, read_samples(db, VARIANTS[variant][2], np), np)
-        costs[variant] = run_costs(db)
+        results[variant] = compare_studies.Study(variant, read_samples(db, VARIANTS[variant][2], arenas[variant], np), np)
+        costs[variant] = run_costs(db, arenas[variant])
     report = findings_report(results, costs)
     with open(os.path.join(args.out, "findings.md"), "w", encoding="utf-8") as f:
         f.write(report)
