@@ -162,6 +162,23 @@ def ranking(study, k):
     return ", ".join(f"{p} {' / '.join(f'{m:.3f}' for m in medians[p])}" for p in order)
 
 
+def hi_fractions(db, range_key, arenas, np):
+    """{k: median over the mixed-criticality runs of arenas 1..`arenas` of each run's fraction of robot-time in HI
+    (the mean of its per-second hi_fraction samples, as tools/plot_results.py's time-in-HI figure)}."""
+    k_of = run_k(db, range_key)
+    connection = sqlite3.connect(db)
+    try:
+        rows = connection.execute(
+            "SELECT r.run_id, avg(s.hi_fraction) FROM runs AS r JOIN series AS s ON s.run_id = r.run_id"
+            " WHERE r.policy = 'mixed' AND r.seed BETWEEN 1 AND ? GROUP BY r.run_id", (arenas,)).fetchall()
+    finally:
+        connection.close()
+    per_k = {}
+    for run_id, fraction in rows:
+        per_k.setdefault(k_of[run_id], []).append(fraction)
+    return {k: float(np.median(values)) for k, values in per_k.items()}
+
+
 def run_costs(db, arenas):
     """(runs, mean and total wall seconds of one run) of the runs of arenas 1..`arenas` (the store's wall_seconds)."""
     connection = sqlite3.connect(db)
@@ -173,9 +190,9 @@ def run_costs(db, arenas):
     return count, total / count, total
 
 
-def findings_report(results, costs):
+def findings_report(results, hi, costs):
     """Markdown: the verdict table, then per variant and k the verdict, the ranking and every failed condition,
-    then the medians and the cost of the runs."""
+    then the medians, mixed criticality's time in HI and the cost of the runs."""
     checks = {variant: compare_studies.check_findings(study) for variant, study in results.items()}
     first = next(iter(checks.values()))
     lines = ["| k | the paper's finding | " + " | ".join(results) + " |", "|---|---|" + "---|" * len(results)]
@@ -198,6 +215,10 @@ def findings_report(results, costs):
             values = [" / ".join(f"{study.median(p, k, t):.3f}" for t in compare_studies.FINDING_TIMES_S)
                       for p in POLICIES]
             lines.append(f"| {variant} | {K_LABELS[k]} | " + " | ".join(values) + " |")
+    lines += ["", "Mixed criticality: median fraction of robot-time in HI:", "",
+              "| variant | " + " | ".join(f"k = {K_LABELS[k]}" for k in PAPER_KS) + " |", "|---|" + "---|" * len(PAPER_KS)]
+    for variant, per_k in hi.items():
+        lines.append(f"| {variant} | " + " | ".join(f"{per_k[k]:.3f}" for k in PAPER_KS) + " |")
     lines += ["", "| variant | runs | wall seconds per run (mean, the store's wall_seconds) | in all |", "|---|---|---|---|"]
     for variant, (count, mean, total) in costs.items():
         lines.append(f"| {variant} | {count} | {mean:.3f} | {total:.0f} |")
@@ -227,15 +248,16 @@ def main(argv):
         arenas[variant] = int(count)
     np, _ = compare_studies.import_packages()
     os.makedirs(args.out, exist_ok=True)
-    results, costs = {}, {}
+    results, hi, costs = {}, {}, {}
     for variant in variants:
         if not run_sweep(args.mcswarm, args.out, variant, arenas[variant], args.duration, args.jobs):
             print(f"{variant}: the sweep failed", file=sys.stderr)
             return 1
         db = os.path.join(args.out, f"{variant}.sqlite")
         results[variant] = compare_studies.Study(variant, read_samples(db, VARIANTS[variant][2], arenas[variant], np), np)
+        hi[variant] = hi_fractions(db, VARIANTS[variant][2], arenas[variant], np)
         costs[variant] = run_costs(db, arenas[variant])
-    report = findings_report(results, costs)
+    report = findings_report(results, hi, costs)
     with open(os.path.join(args.out, "findings.md"), "w", encoding="utf-8") as f:
         f.write(report)
     print(report)
