@@ -5,8 +5,10 @@ Run it with Debian's Python (python3-matplotlib, python3-numpy), from the reposi
 tools/radio_study.py has filled its result stores:
 
     /usr/bin/python3 tools/radio_figures.py --data DIR --out docs/results/radio [--variants paper,...]
+        [--arenas 100] [--arenas-of VARIANT=N ...]
 
-DIR is radio_study.py's --out (one <variant>.sqlite per variant). For each variant it writes, as
+DIR is radio_study.py's --out (one <variant>.sqlite per variant); give the same arena counts as
+to radio_study.py, so that the figures show the runs the findings were judged on. For each variant it writes, as
 PNG only (the figures live in the repository's docs):
 
   <variant>_coverage.png   top row: coverage over time per policy, one panel per k (median line,
@@ -37,12 +39,14 @@ PROG = "radio_figures.py"
 FIGURE_DPI = 100
 
 
-def read_variant(data, variant, np):
-    """plot_results' runs of the variant's store, each labelled with the paper's k it stands for."""
+def read_variant(data, variant, arenas, np):
+    """plot_results' runs of arenas 1..`arenas` of the variant's store, each labelled with the paper's k it
+    stands for."""
     db = os.path.join(data, f"{variant}.sqlite")
     if not os.path.isfile(db):
         raise plot_results.PlotError(f"{db}: no result store (run tools/radio_study.py --out {data} first)")
     runs, _ = plot_results.read_database(db, np)
+    runs = [run for run in runs if 1 <= run.seed <= arenas]
     k_of = radio_study.run_k(db, radio_study.VARIANTS[variant][2])
     for run in runs:
         run.k = k_of[run.run_id]
@@ -112,6 +116,7 @@ def main(argv):
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     parser.add_argument("--data", required=True, help="tools/radio_study.py's --out folder (the result stores)")
     parser.add_argument("--out", required=True, help="folder for the PNG figures (created)")
+    radio_study.add_arena_options(parser)
     parser.add_argument("--variants", default=",".join(radio_study.VARIANTS),
                         help="comma-separated, of: " + ", ".join(radio_study.VARIANTS))
     args = parser.parse_args(argv)
@@ -119,9 +124,10 @@ def main(argv):
     unknown = [v for v in variants if v not in radio_study.VARIANTS]
     if unknown or not variants:
         parser.error(f"unknown variants {unknown}" if unknown else "need variants")
+    arenas = radio_study.arenas_per_variant(args, variants, parser)
     try:
         np = plot_results.import_numpy()
-        studies = [(variant, read_variant(args.data, variant, np)) for variant in variants]
+        studies = [(variant, read_variant(args.data, variant, arenas[variant], np)) for variant in variants]
         pyplot, _ = plot_results.import_matplotlib()
         pyplot.rcParams.update({"savefig.dpi": FIGURE_DPI})
         os.makedirs(args.out, exist_ok=True)

@@ -225,12 +225,29 @@ def findings_report(results, hi, costs):
     return "\n".join(lines) + "\n"
 
 
-def main(argv):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", required=True, help="directory for the configs, stores and findings.md")
+def add_arena_options(parser):
     parser.add_argument("--arenas", type=int, default=100, help="arenas (seeds) 1..N per cell (default 100)")
     parser.add_argument("--arenas-of", action="append", default=[], metavar="VARIANT=N",
                         help="arenas 1..N for one variant instead of --arenas (repeatable), e.g. for the costlier models")
+
+
+def arenas_per_variant(args, variants, parser):
+    """{variant: N} from --arenas and --arenas-of (add_arena_options); a bad value is a usage error."""
+    if args.arenas < 1:
+        parser.error("need --arenas >= 1")
+    arenas = {variant: args.arenas for variant in variants}
+    for assignment in args.arenas_of:
+        variant, _, count = assignment.partition("=")
+        if variant not in VARIANTS or not count.isdigit() or int(count) < 1:
+            parser.error(f"--arenas-of {assignment}: expected VARIANT=N with a variant of {', '.join(VARIANTS)} and N >= 1")
+        arenas[variant] = int(count)
+    return arenas
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", required=True, help="directory for the configs, stores and findings.md")
+    add_arena_options(parser)
     parser.add_argument("--duration", type=int, default=1200, help="simulated seconds per run (>= 600; default 1200)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--mcswarm", default="build/release/apps/mcswarm/mcswarm")
@@ -238,14 +255,9 @@ def main(argv):
     args = parser.parse_args(argv)
     variants = [v for v in args.variants.split(",") if v]
     unknown = [v for v in variants if v not in VARIANTS]
-    if unknown or not variants or args.arenas < 1 or args.duration < 600:
-        parser.error(f"unknown variants {unknown}" if unknown else "need variants, --arenas >= 1, --duration >= 600")
-    arenas = {variant: args.arenas for variant in variants}
-    for assignment in args.arenas_of:
-        variant, _, count = assignment.partition("=")
-        if variant not in VARIANTS or not count.isdigit() or int(count) < 1:
-            parser.error(f"--arenas-of {assignment}: expected VARIANT=N with a variant of {', '.join(VARIANTS)} and N >= 1")
-        arenas[variant] = int(count)
+    if unknown or not variants or args.duration < 600:
+        parser.error(f"unknown variants {unknown}" if unknown else "need variants and --duration >= 600")
+    arenas = arenas_per_variant(args, variants, parser)
     np, _ = compare_studies.import_packages()
     os.makedirs(args.out, exist_ok=True)
     results, hi, costs = {}, {}, {}
