@@ -27,6 +27,7 @@
 #include "mcswarm/analysis/fault_model.hpp"
 #include "mcswarm/analysis/fault_scenario.hpp"
 #include "mcswarm/analysis/network_analysis.hpp"
+#include "mcswarm/analysis/rules_calibration.hpp"
 #include "mcswarm/analysis/simulation_comparison.hpp"
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/experiment/radio_experiment.hpp"
@@ -65,6 +66,7 @@ struct AnalyseOptions {
   double warmup_s = 60.0;
   std::uint64_t seed = 1;
   std::uint64_t runs = 1;
+  std::size_t calibrate = 0;
 
   CLI::Option* layout_option = nullptr;
   CLI::Option* spacing_option = nullptr;
@@ -387,6 +389,17 @@ Json simulate(const Setup& s, const NetworkAnalysis& a, const AnalyseOptions& o,
     runs.push_back(observe_radio_experiment(radio_config(s, duration, o.seed + run), warmup, Ticks(longest + length)));
   }
   const RunsComparison c = compare_runs(a, runs, deadlines);
+  std::optional<Calibration> calibration;
+  if (o.calibrate > 0) {
+    calibration = calibrate_comparison(s.network(), a,
+                                       {.end_tick = duration.count(),
+                                        .first_tick = runs.front().first_tick,
+                                        .last_tick = runs.front().last_tick,
+                                        .runs = o.runs,
+                                        .replicates = o.calibrate,
+                                        .seed = o.seed},
+                                       deadlines);
+  }
   const auto with_error = [&](const Estimate& e, int digits) {
     return o.runs < 2 ? fmt::format("{:.{}f}", e.mean, digits) : fmt::format("{:.{}f} +- {:.{}f}", e.mean, digits, e.standard_error, digits);
   };
@@ -396,20 +409,45 @@ Json simulate(const Setup& s, const NetworkAnalysis& a, const AnalyseOptions& o,
                "the nodes with a steady state, all runs together; tolerance 1.95 / sqrt(messages), 99.9% for independent\n"
                "messages; +-: standard error over the runs):\n",
                o.runs, o.simulate_s, o.seed, o.seed + o.runs - 1, o.warmup_s);
-    fmt::print("  {:<10} {:>9} {:>9} {:>10} {:>12} {:>22}\n", "buffer", "messages", "KS", "tolerance", "miss analysed",
+    if (calibration) {
+      fmt::print("Calibrated ('rules'): {} replicates of the same {} run(s) with the Monte Carlo of the analysed rules from the\n"
+                 "empty network (analysis/rules_calibration.hpp): the effective number of independent messages (the count\n"
+                 "whose Kolmogorov median is the replicates' median KS), the replicates' 99.9% KS quantile as the tolerance\n"
+                 "(their largest KS with fewer than 1000), the fraction of replicates with a KS at least the simulated one\n"
+                 "(p), the replicates' mean and standard deviation of the miss ratio and the HI fraction.\n",
+                 o.calibrate, o.runs);
+    }
+    fmt::print("  {:<10} {:>9} {:>9} {:>10} {:>12} {:>22}", "buffer", "messages", "KS", "tolerance", "miss analysed",
                "miss simulated");
+    if (calibration) fmt::print(" {:>10} {:>10} {:>7} {:>22}", "effective", "rules tol.", "p", "miss rules");
+    fmt::print("\n");
     for (std::size_t b = 0; b < c.pooled.buffers.size(); ++b) {
       const BufferComparison& x = c.pooled.buffers[b];
       const bool has_deadline = deadline_of(o, s.mac.buffers[b]) >= 0;
-      fmt::print("  {:<10} {:>9} {:>9.4f} {:>10.4f} {:>12} {:>22}\n", s.mac.buffers[b].name, x.compared, x.ks_distance,
+      fmt::print("  {:<10} {:>9} {:>9.4f} {:>10.4f} {:>12} {:>22}", s.mac.buffers[b].name, x.compared, x.ks_distance,
                  x.ks_tolerance, has_deadline ? probability_text(x.predicted_miss) : "-",
                  has_deadline ? with_error(c.observed_miss[b], 5) : "-");
+      if (calibration) {
+        const NullDistribution& miss = calibration->miss[b];
+        const NullDistribution& ks = calibration->ks[b];
+        fmt::print(" {:>10.0f} {:>10.4f} {:>7.3f} {:>22}", effective_messages(ks), calibrated_ks_tolerance(ks),
+                   ks.fraction_at_least(x.ks_distance),
+                   has_deadline ? fmt::format("{:.5f} +- {:.5f}", miss.mean(), miss.standard_deviation()) : "-");
+      }
+      fmt::print("\n");
     }
-    fmt::print("  HI fraction: analysed {:.5f}, simulated {}; per node (analysed/simulated):", c.pooled.predicted_hi_fraction,
-               with_error(c.observed_hi_fraction, 5));
+    fmt::print("  HI fraction: analysed {:.5f}, simulated {}", c.pooled.predicted_hi_fraction, with_error(c.observed_hi_fraction, 5));
+    if (calibration) {
+      fmt::print(", rules {:.5f} +- {:.5f}", calibration->hi_fraction.mean(), calibration->hi_fraction.standard_deviation());
+    }
+    fmt::print("; per node (analysed/simulated):");
     for (std::size_t j = 0; j < s.nodes; ++j) fmt::print(" {:.4f}/{:.4f}", c.pooled.predicted_node_hi[j], c.observed_node_hi[j].mean);
     fmt::print("\n");
   }
+  const auto null_json = [](const NullDistribution& d) {
+    return Json{{"mean", d.mean()}, {"standard_deviation", d.standard_deviation()}, {"q0005", d.quantile(0.0005)},
+                {"q9995", d.quantile(0.9995)}};
+  };
   const auto estimate_json = [](const Estimate& e) { return Json{{"mean", e.mean}, {"standard_error", e.standard_error}}; };
   Json buffers = Json::array();
   for (std::size_t b = 0; b < c.pooled.buffers.size(); ++b) {
@@ -423,18 +461,32 @@ Json simulate(const Setup& s, const NetworkAnalysis& a, const AnalyseOptions& o,
                        {"observed_miss", estimate_json(c.observed_miss[b])},
                        {"predicted_latency", x.predicted},
                        {"observed_latency_counts", x.observed}});
+    if (calibration) {
+      const NullDistribution& ks = calibration->ks[b];
+      const double effective = effective_messages(ks);
+      buffers.back()["rules_effective_messages"] = std::isfinite(effective) ? Json(effective) : Json(nullptr);
+      buffers.back()["rules_ks_tolerance"] = calibrated_ks_tolerance(ks);
+      buffers.back()["rules_ks_median"] = ks.quantile(0.5);
+      buffers.back()["rules_ks_q99"] = ks.quantile(0.99);
+      buffers.back()["rules_ks_q999"] = ks.quantile(0.999);
+      buffers.back()["rules_ks_p_value"] = ks.fraction_at_least(x.ks_distance);
+      buffers.back()["rules_miss"] = null_json(calibration->miss[b]);
+    }
   }
   Json node_hi = Json::array();
   for (const Estimate& e : c.observed_node_hi) node_hi.push_back(estimate_json(e));
-  return {{"duration_s", o.simulate_s},
-          {"warmup_s", o.warmup_s},
-          {"seed", o.seed},
-          {"runs", o.runs},
-          {"buffers", std::move(buffers)},
-          {"predicted_hi_fraction", c.pooled.predicted_hi_fraction},
-          {"observed_hi_fraction", estimate_json(c.observed_hi_fraction)},
-          {"predicted_node_hi", c.pooled.predicted_node_hi},
-          {"observed_node_hi", std::move(node_hi)}};
+  Json result{{"duration_s", o.simulate_s},
+              {"warmup_s", o.warmup_s},
+              {"seed", o.seed},
+              {"runs", o.runs},
+              {"calibration_replicates", o.calibrate},
+              {"buffers", std::move(buffers)},
+              {"predicted_hi_fraction", c.pooled.predicted_hi_fraction},
+              {"observed_hi_fraction", estimate_json(c.observed_hi_fraction)},
+              {"predicted_node_hi", c.pooled.predicted_node_hi},
+              {"observed_node_hi", std::move(node_hi)}};
+  if (calibration) result["rules_hi_fraction"] = null_json(calibration->hi_fraction);
+  return result;
 }
 
 // --- --find ------------------------------------------------------------------------------------
@@ -527,6 +579,7 @@ Json find(const Setup& setup, const AnalyseOptions& o, bool print) {
 }
 
 void run_analyse(const AnalyseOptions& o) {
+  if (o.calibrate > 0 && !(o.simulate_s > 0.0)) fail("--calibrate {} needs --simulate SECONDS (it calibrates that comparison)", o.calibrate);
   if (!o.find.empty()) {
     const Setup setup = make_setup(o);
     const Json result = find(setup, o, !o.json);
@@ -623,6 +676,12 @@ void add_analyse_command(CLI::App& app) {
   command->add_option("--runs", o->runs, "--simulate: independent runs, seeds --seed, --seed + 1, ...")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000))
+      ->group(simulation_group);
+  command->add_option("--calibrate", o->calibrate,
+                      "--simulate: also run this many replicates of the same runs with the Monte Carlo of the analysed rules, "
+                      "for the KS tolerance and spreads that account for correlated messages and the warm-up (docs/analysis.md, "
+                      "section 8); 1000 for a 99.9% tolerance")
+      ->check(CLI::Range(0, 100000))
       ->group(simulation_group);
   command->callback([o] { run_analyse(*o); });
 }

@@ -9,14 +9,25 @@
 // model, so agreement checks the chain's state reduction (hazard instead of ack sets, merged
 // counters) as well as its bookkeeping. It is not the simulator: no medium, no frames, one node.
 //
+// Two ways to run it, one loop:
+//  * simulate_node: long-run rates and latency distribution after a warm-up, in the units of
+//    the chain's NodeStatistics (the chain's check);
+//  * simulate_node_run: one run of the radio experiment's length, from the empty node at tick 0,
+//    as a list of messages and ticks in HI in the form the comparison with the simulator takes
+//    (simulation_comparison.hpp). Runs of it give the sampling distribution of what the radio
+//    experiment would observe if it followed exactly the analysed rules (rules_calibration.hpp).
+//
 // Draws come from RandomStream(seed, StreamKind::kAnalysisMonteCarlo, stream_index), two per
 // peer per transmission in peer order.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "mcswarm/analysis/node_model.hpp"
 #include "mcswarm/analysis/node_statistics.hpp"
+#include "mcswarm/analysis/simulation_comparison.hpp"
 
 namespace mcswarm::analysis {
 
@@ -29,5 +40,25 @@ struct MonteCarloOptions {
 
 /// Counts over the counted rounds, as rates and fractions in the units of NodeStatistics.
 NodeStatistics simulate_node(const NodeModel& model, const MonteCarloOptions& options = {});
+
+struct NodeRunOptions {
+  std::size_t node = 0;              ///< the node's index, written as the messages' sender
+  std::int64_t end_tick = 120000;    ///< the run covers ticks 1 .. end_tick
+  std::int64_t hi_from_tick = 1;     ///< ticks in HI are counted from this tick to end_tick
+  std::uint64_t seed = 1;
+  std::uint64_t stream_index = 0;
+};
+
+struct NodeRun {
+  std::int64_t hi_ticks = 0;             ///< ticks in [hi_from_tick, end_tick] at whose act the node was in HI
+  std::vector<std::uint64_t> queued;     ///< per buffer: messages queued
+  std::vector<std::uint64_t> refused;    ///< per buffer: messages refused (LO in HI)
+};
+
+/// One run from the empty node in LO, with every buffer periodic (throws Error otherwise). Appends
+/// to `messages` every message queued in ticks 1 .. end_tick (refused ones excepted), in queueing
+/// order per buffer, with its confirmation tick if it was confirmed by end_tick. (Appending lets a
+/// caller gather a network's run in one vector and reuse it from run to run.)
+NodeRun simulate_node_run(const NodeModel& model, const NodeRunOptions& options, std::vector<ObservedMessage>& messages);
 
 }  // namespace mcswarm::analysis

@@ -39,6 +39,9 @@ struct Observation {
   std::vector<double> refused;        ///< per buffer: refused / offered over the run (LO in HI)
 };
 
+/// sqrt(ln(2 / 0.001) / 2) = 1.94948...: with the DKW inequality, the 99.9% bound on sqrt(n) KS.
+inline constexpr double kKsConstant999 = 1.9495;
+
 /// 1.9495 / sqrt(n): the KS distance that n independent samples of the true distribution exceed
 /// with probability at most 0.001 (Dvoretzky-Kiefer-Wolfowitz with Massart's constant).
 double ks_tolerance(std::size_t samples);
