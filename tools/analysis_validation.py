@@ -5,12 +5,14 @@ Run it with Debian's Python (python3-matplotlib, python3-numpy) after building t
 
     /usr/bin/python3 tools/analysis_validation.py [--mcswarm build/release/apps/mcswarm/mcswarm]
         [--out docs/analysis] [--cache build/analysis_validation] [--runs 5] [--duration 1200]
-        [--update-doc docs/analysis.md]
+        [--calibrate 200] [--jobs 2] [--update-doc docs/analysis.md]
 
 For the static line and grid topologies of 10 nodes, k in {1/8, 1/4, 1/2, 1} and spacings 0.25 to
-1.5 m, it runs `mcswarm analyse --simulate DURATION --runs RUNS --json` (the analysis, then RUNS
-independent runs of the radio experiment on the same network, seeds 1..RUNS, 60 s warm-up) and
-keeps each JSON document in CACHE. For the deterministic bounds it runs `mcswarm analyse`
+1.5 m, it runs `mcswarm analyse --simulate DURATION --runs RUNS --calibrate CALIBRATE --json` (the
+analysis, then RUNS independent runs of the radio experiment on the same network, seeds 1..RUNS,
+60 s warm-up, then CALIBRATE replicates of the same runs with the Monte Carlo of the analysed rules,
+which give the sampling distribution of every compared figure under this design: docs/analysis.md,
+section 8) and keeps each JSON document in CACHE; JOBS points at a time. For the deterministic bounds it runs `mcswarm analyse`
 with --faults-lo/--faults-hi F for F = 0..9 and windows of 60, 100 and 150 slots, which includes
 the worst-case fault injector on the real MAC. Documents already in CACHE are reused if they were
 made with the same arguments by the same program (SHA-256 of the executable; delete them to
@@ -20,7 +22,8 @@ recompute). It writes to OUT:
                                    confirmed messages of the nodes with a steady state, one panel
                                    per k (rows) and spacing (columns)
   fig_hi_fraction.png              fraction of node-time in HI against spacing, per k: analysis
-                                   (lines), simulation (points, +- 2 standard errors over the runs)
+                                   (lines), simulation (points, +- 2 standard deviations of the
+                                   replicates of the design)
   fig_miss.png                     the same for the position messages' 80-tick miss probability
   fig_bounds.png                   worst-case response bound against the injector's worst case
   validation_table.md              one row per grid point (see docs/analysis.md)
@@ -31,6 +34,7 @@ FILE it replaces the text between the lines "<!-- validation-table:begin -->" an
 """
 
 import argparse
+import concurrent.futures
 import hashlib
 import json
 import math
@@ -92,6 +96,7 @@ def summarise_point(document):
     """The figures of one grid point for the table."""
     analysis, simulation = document["analysis"], document["simulation"]
     methods = [n["method"] for n in analysis["nodes"]]
+    rules_hi = simulation["rules_hi_fraction"]
     row = {
         "exact": methods.count("exact"),
         "backlogged": methods.count("exact-backlogged"),
@@ -99,35 +104,45 @@ def summarise_point(document):
         "hi_predicted": simulation["predicted_hi_fraction"],
         "hi_observed": simulation["observed_hi_fraction"]["mean"],
         "hi_se": simulation["observed_hi_fraction"]["standard_error"],
+        "hi_rules": rules_hi["mean"],
+        "hi_rules_sd": rules_hi["standard_deviation"],
     }
     for b in simulation["buffers"]:
         row[b["name"]] = {
             "messages": b["messages"],
             "ks": b["ks_distance"] if b["messages"] > 0 else None,
             "tolerance": b["ks_tolerance"],
+            "rules_tolerance": b["rules_ks_tolerance"],
+            "p": b["rules_ks_p_value"],
+            "effective": b["rules_effective_messages"],
             "miss_predicted": b["predicted_miss"],
             "miss_observed": b["observed_miss"]["mean"],
             "miss_se": b["observed_miss"]["standard_error"],
+            "miss_rules": b["rules_miss"]["mean"],
+            "miss_rules_sd": b["rules_miss"]["standard_deviation"],
         }
     return row
 
 
 def table(points):
     lines = [
-        "| topology | k | spacing (m) | nodes exact / backlogged / approx. | KS position (tol.) | KS coverage (tol.) "
-        "| P(miss 80) position: analysis / simulation | HI fraction: analysis / simulation |",
+        "| topology | k | spacing (m) | nodes exact / backlogged / approx. | KS position (tol. independent / rules; p) "
+        "| KS coverage (tol. independent / rules; p) | P(miss 80) position: analysis / rules / simulation "
+        "| HI fraction: analysis / rules / simulation |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for (topology, k, spacing), row in points:
         def ks_text(name):
             b = row[name]
-            return "-" if b["ks"] is None else f"{b['ks']:.4f} ({b['tolerance']:.4f})"
+            if b["ks"] is None:
+                return "-"
+            return f"{b['ks']:.4f} ({b['tolerance']:.4f} / {b['rules_tolerance']:.4f}; {b['p']:.2f})"
         p = row["position"]
         lines.append(
             f"| {topology} | {K_LABELS[k]} | {spacing:g} | {row['exact']} / {row['backlogged']} / {row['approximation']} "
             f"| {ks_text('position')} | {ks_text('coverage')} "
-            f"| {p['miss_predicted']:.4g} / {p['miss_observed']:.4g} +- {p['miss_se']:.2g} "
-            f"| {row['hi_predicted']:.4f} / {row['hi_observed']:.4f} +- {row['hi_se']:.4f} |")
+            f"| {p['miss_predicted']:.4g} / {p['miss_rules']:.4g} +- {p['miss_rules_sd']:.2g} / {p['miss_observed']:.4g} "
+            f"| {row['hi_predicted']:.4f} / {row['hi_rules']:.4f} +- {row['hi_rules_sd']:.4f} / {row['hi_observed']:.4f} |")
     return "\n".join(lines)
 
 
@@ -135,47 +150,63 @@ MIN_MESSAGES = 1000  # a KS distance on fewer messages says little (tolerance ab
 MIN_ERROR = 1e-3     # HI-fraction errors below this are not counted in standard errors
 
 
-def summary(points, bounds):
+def summary(points, bounds, replicates):
     """The summary lines under the table: worst cases over the grid."""
-    worst_ks, worst_ratio, worst_hi, worst_hi_se, worst_miss_se = None, None, None, None, None
-    beyond = []
+    worst_ks, worst_ratio, worst_rules, smallest_p, worst_hi, worst_hi_sd, worst_miss_sd = (None,) * 7
+    beyond, beyond_rules, compared_pairs = [], [], 0
     for key, row in points:
         for name in BUFFERS:
             b = row[name]
             if b["ks"] is None or b["messages"] < MIN_MESSAGES:
                 continue
+            compared_pairs += 1
             if worst_ks is None or b["ks"] > worst_ks[0]:
-                worst_ks = (b["ks"], key, name, b["tolerance"], b["messages"])
+                worst_ks = (b["ks"], key, name, b["tolerance"], b["messages"], b["rules_tolerance"], b["p"], b["effective"])
             ratio = b["ks"] / b["tolerance"]
             if worst_ratio is None or ratio > worst_ratio[0]:
                 worst_ratio = (ratio, key, name)
             if ratio > 1.0:
                 beyond.append((key, name, ratio))
+            rules_ratio = b["ks"] / b["rules_tolerance"] if b["rules_tolerance"] > 0 else math.inf
+            if worst_rules is None or rules_ratio > worst_rules[0]:
+                worst_rules = (rules_ratio, key, name, b["p"])
+            if rules_ratio > 1.0:
+                beyond_rules.append((key, name, rules_ratio, b["p"]))
+            if smallest_p is None or b["p"] < smallest_p[0]:
+                smallest_p = (b["p"], key, name)
         error = abs(row["hi_predicted"] - row["hi_observed"])
         if worst_hi is None or error > worst_hi[0]:
-            worst_hi = (error, key, row["hi_predicted"], row["hi_observed"], row["hi_se"])
-        if row["hi_se"] > 0 and error >= MIN_ERROR:
-            z = error / row["hi_se"]
-            if worst_hi_se is None or z > worst_hi_se[0]:
-                worst_hi_se = (z, key)
+            worst_hi = (error, key, row["hi_predicted"], row["hi_observed"], row["hi_rules"], row["hi_rules_sd"])
+        if row["hi_rules_sd"] > 0:
+            z = abs(row["hi_observed"] - row["hi_rules"]) / row["hi_rules_sd"]
+            if worst_hi_sd is None or z > worst_hi_sd[0]:
+                worst_hi_sd = (z, key)
         p = row["position"]
-        se = max(p["miss_se"], math.sqrt(max(p["miss_predicted"] * (1 - p["miss_predicted"]), 0) / max(p["messages"], 1)))
-        if se > 0:
-            z = abs(p["miss_predicted"] - p["miss_observed"]) / se
-            if worst_miss_se is None or z > worst_miss_se[0]:
-                worst_miss_se = (z, key)
+        if p["miss_rules_sd"] > 0:
+            z = abs(p["miss_observed"] - p["miss_rules"]) / p["miss_rules_sd"]
+            if worst_miss_sd is None or z > worst_miss_sd[0]:
+                worst_miss_sd = (z, key)
     name = lambda key: f"{key[0]}, k = {K_LABELS[key[1]]}, {key[2]:g} m"
+    effective = "-" if worst_ks[7] is None else f"{worst_ks[7]:.0f}"
     text = [
         f"- Worst KS distance (buffers with at least {MIN_MESSAGES} compared messages): {worst_ks[0]:.4f} ({worst_ks[2]}, "
-        f"{name(worst_ks[1])}, {worst_ks[4]} messages; 99.9% tolerance for independent messages {worst_ks[3]:.4f}); "
-        f"largest KS / tolerance: {worst_ratio[0]:.2f} ({worst_ratio[2]}, {name(worst_ratio[1])}).",
-        f"- KS beyond the tolerance: {len(beyond)} of the compared (point, buffer) pairs"
-        + (": " + "; ".join(f"{n} at {name(k)} ({r:.2f} x)" for k, n, r in beyond) if beyond else "") + ".",
-        f"- Largest HI-fraction error: {worst_hi[0]:.4f} ({name(worst_hi[1])}: analysis {worst_hi[2]:.4f}, simulation "
-        f"{worst_hi[3]:.4f} +- {worst_hi[4]:.4f})"
-        + (f"; largest error in standard errors among errors of at least {MIN_ERROR:g}: {worst_hi_se[0]:.2f} "
-           f"({name(worst_hi_se[1])})" if worst_hi_se else f"; no error reaches {MIN_ERROR:g}") + ".",
-        f"- Largest position miss-probability error in standard errors: {worst_miss_se[0]:.2f} ({name(worst_miss_se[1])}).",
+        f"{name(worst_ks[1])}, {worst_ks[4]} messages, worth {effective} independent ones; tolerance for independent "
+        f"messages {worst_ks[3]:.4f}, calibrated by the rules {worst_ks[5]:.4f}, p = {worst_ks[6]:.2f}).",
+        f"- KS beyond the independent-message tolerance: {len(beyond)} of {compared_pairs} compared (point, buffer) pairs"
+        + (" (" + "; ".join(f"{n} at {name(k)}: {r:.2f} x" for k, n, r in beyond) + ")" if beyond else "")
+        + f"; largest KS / that tolerance {worst_ratio[0]:.2f} ({worst_ratio[2]}, {name(worst_ratio[1])}).",
+        f"- KS beyond the calibrated tolerance (the largest of {replicates} replicates of the design under the analysed "
+        f"rules): {len(beyond_rules)} of {compared_pairs}"
+        + (" (" + "; ".join(f"{n} at {name(k)}: {r:.2f} x, p = {pv:.3f}" for k, n, r, pv in beyond_rules) + ")"
+           if beyond_rules else "")
+        + f"; largest KS / calibrated tolerance {worst_rules[0]:.2f} ({worst_rules[2]}, {name(worst_rules[1])}); smallest "
+        f"p {smallest_p[0]:.3f} ({smallest_p[2]}, {name(smallest_p[1])}).",
+        f"- Largest HI-fraction error (simulation against the analysis's steady state): {worst_hi[0]:.4f} "
+        f"({name(worst_hi[1])}: analysis {worst_hi[2]:.4f}, simulation {worst_hi[3]:.4f}, replicates under the rules "
+        f"{worst_hi[4]:.4f} +- {worst_hi[5]:.4f}); largest distance of the simulation from the replicates' mean: "
+        f"{worst_hi_sd[0]:.2f} of their standard deviations ({name(worst_hi_sd[1])}).",
+        f"- Largest position miss-ratio distance from the replicates' mean: {worst_miss_sd[0]:.2f} of their standard "
+        f"deviations ({name(worst_miss_sd[1])}).",
     ]
     compared = [b for b in bounds if b["injector_ticks"] is not None]
     equal = sum(1 for b in compared if b["injector_ticks"] == b["response_ticks"])
@@ -195,6 +226,8 @@ def main():
     parser.add_argument("--cache", default="build/analysis_validation")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--duration", type=float, default=1200.0)
+    parser.add_argument("--calibrate", type=int, default=200, help="replicates of the design under the analysed rules")
+    parser.add_argument("--jobs", type=int, default=1, help="grid points analysed at a time")
     parser.add_argument("--update-doc", default=None)
     args = parser.parse_args()
 
@@ -205,17 +238,20 @@ def main():
     runs_dir = args.cache
     os.makedirs(runs_dir, exist_ok=True)
     os.makedirs(args.out, exist_ok=True)
-    points, documents = [], {}
-    for topology in TOPOLOGIES:
-        for k in KS:
-            for spacing in SPACINGS:
-                cli = ["--layout", topology, "--k", f"{k:g}", "--spacing", f"{spacing:g}", "--simulate", f"{args.duration:g}",
-                       "--runs", str(args.runs)]
-                path = os.path.join(runs_dir, point_name(topology, k, spacing) + ".json")
-                print(f"{PROG}: {topology} k={k:g} spacing={spacing:g}", file=sys.stderr, flush=True)
-                document = run_json(args.mcswarm, cli, path)
-                documents[(topology, k, spacing)] = document
-                points.append(((topology, k, spacing), summarise_point(document)))
+    keys = [(topology, k, spacing) for topology in TOPOLOGIES for k in KS for spacing in SPACINGS]
+
+    def analyse_point(key):
+        topology, k, spacing = key
+        cli = ["--layout", topology, "--k", f"{k:g}", "--spacing", f"{spacing:g}", "--simulate", f"{args.duration:g}",
+               "--runs", str(args.runs), "--calibrate", str(args.calibrate)]
+        path = os.path.join(runs_dir, point_name(topology, k, spacing) + ".json")
+        document = run_json(args.mcswarm, cli, path)
+        print(f"{PROG}: {topology} k={k:g} spacing={spacing:g} done", file=sys.stderr, flush=True)
+        return document
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        documents = dict(zip(keys, pool.map(analyse_point, keys)))
+    points = [(key, summarise_point(documents[key])) for key in keys]
 
     bounds = []
     for window in BOUND_WINDOWS:
@@ -259,10 +295,10 @@ def main():
     for name, ylabel, get_a, get_o, log in [
         ("fig_hi_fraction", "fraction of node-time in HI",
          lambda d: d["simulation"]["predicted_hi_fraction"],
-         lambda d: (d["simulation"]["observed_hi_fraction"]["mean"], d["simulation"]["observed_hi_fraction"]["standard_error"]), False),
+         lambda d: (d["simulation"]["observed_hi_fraction"]["mean"], d["simulation"]["rules_hi_fraction"]["standard_deviation"]), False),
         ("fig_miss", "P(position not confirmed within 80 ticks)",
          lambda d: d["simulation"]["buffers"][0]["predicted_miss"],
-         lambda d: (d["simulation"]["buffers"][0]["observed_miss"]["mean"], d["simulation"]["buffers"][0]["observed_miss"]["standard_error"]), True),
+         lambda d: (d["simulation"]["buffers"][0]["observed_miss"]["mean"], d["simulation"]["buffers"][0]["rules_miss"]["standard_deviation"]), True),
     ]:
         fig, axes = plt.subplots(1, len(TOPOLOGIES), figsize=(11, 4), squeeze=False)
         for t, topology in enumerate(TOPOLOGIES):
@@ -302,10 +338,10 @@ def main():
     fig.savefig(os.path.join(args.out, "fig_bounds.png"), dpi=110)
     plt.close(fig)
 
-    text = table(points) + "\n\n" + summary(points, bounds) + "\n"
+    text = table(points) + "\n\n" + summary(points, bounds, args.calibrate) + "\n"
     with open(os.path.join(args.out, "validation_table.md"), "w") as f:
         f.write(text)
-    print(summary(points, bounds))
+    print(summary(points, bounds, args.calibrate))
     if args.update_doc:
         with open(args.update_doc) as f:
             doc = f.read()

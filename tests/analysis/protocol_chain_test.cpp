@@ -215,6 +215,16 @@ TEST(ProtocolChain, MatchesTheMonteCarloOnThePapersBuffersWithFrequentSwitches) 
   expect_chain_matches_monte_carlo(network.node(1), 40000);
 }
 
+TEST(ProtocolChain, MatchesTheMonteCarloAtANodeCloseToOverload) {
+  // Line of 10 at k = 1/8, 1.5 m: the middle nodes need 0.986 transmissions per round, are in HI
+  // 80% of the time and their coverage messages wait 335 ticks on average, behind the backlog of
+  // the ones before them. Where the validation grid's coverage KS distance was furthest beyond
+  // the independent-message tolerance (docs/analysis.md, section 8), the chain is still the law
+  // of the rules. Long batches, since the backlog is correlated over thousands of rounds.
+  const NetworkModel network = paper_line(0.125, 1.5);
+  expect_chain_matches_monte_carlo(network.node(4), 1000000);
+}
+
 TEST(ProtocolChain, MatchesTheMonteCarloWithLoBuffersSomeAcksAndExpiryAlways) {
   // Five nodes, uneven links; an alarm buffer (HI, TTL, 3 of 4 acks), a chat buffer (LO, flushed
   // and refused in HI, 2 acks) and a log buffer (LO, all acks); TTLs enforced in LO too.
