@@ -98,6 +98,31 @@ TEST(AnalyseCli, SimulateComparesWithTheRadioExperiment) {
   EXPECT_THAT(result.out, HasSubstr("HI fraction: analysed"));
 }
 
+TEST(AnalyseCli, CalibrateAddsTheReplicatesOfTheDesignUnderTheRules) {
+  const auto result = run_mcswarm({"analyse", "--spacing", "0.4", "--k", "0.25", "--simulate", "300", "--warmup", "30", "--runs", "2",
+                                   "--calibrate", "20", "--json"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto doc = nlohmann::json::parse(result.out);
+  const auto& simulation = doc.at("simulation");
+  EXPECT_EQ(simulation.at("calibration_replicates"), 20);
+  for (const auto& b : simulation.at("buffers")) {
+    const double tolerance = b.at("rules_ks_tolerance");
+    EXPECT_GT(tolerance, 0.0);
+    EXPECT_GE(tolerance, b.at("rules_ks_median").get<double>());
+    const double p = b.at("rules_ks_p_value");
+    EXPECT_GE(p, 0.0);
+    EXPECT_LE(p, 1.0);
+    EXPECT_GT(b.at("rules_effective_messages").get<double>(), 0.0);
+  }
+  const double hi_sd = simulation.at("rules_hi_fraction").at("standard_deviation");
+  EXPECT_GE(hi_sd, 0.0);
+  const auto text = run_mcswarm({"analyse", "--spacing", "0.4", "--k", "0.25", "--simulate", "300", "--warmup", "30", "--runs", "2",
+                                 "--calibrate", "5"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("Calibrated ('rules'): 5 replicates of the same 2 run(s)"));
+  EXPECT_THAT(text.out, HasSubstr("rules tol."));
+}
+
 TEST(AnalyseCli, BadInputIsAnError) {
   const auto expect_error = [](std::initializer_list<std::string_view> args, const std::string& message) {
     const auto result = run_mcswarm(args);
@@ -113,6 +138,7 @@ TEST(AnalyseCli, BadInputIsAnError) {
   expect_error({"analyse", "--find", "max-spacing", "--target", "nope"}, "--target 'nope' is not one of the MAC buffers");
   expect_error({"analyse", "--buffer", "a:hi:80:all:100", "--period", "5"}, "--period applies only without --buffer");
   expect_error({"analyse", "--saturated", "--simulate", "100"}, "--simulate needs periodic traffic");
+  expect_error({"analyse", "--calibrate", "5"}, "--calibrate 5 needs --simulate SECONDS");
 }
 
 }  // namespace

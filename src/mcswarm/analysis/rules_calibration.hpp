@@ -6,7 +6,7 @@
 // independent messages, and the standard error over a few runs is itself uncertain. At a node
 // close to overload (load 0.98 transmissions per round) a coverage message waits behind the
 // backlog left by the ones before it, so latencies are correlated over thousands of messages;
-// the effective sample of a 1140-s run is a few percent of its count, and a run that starts from
+// the effective sample of a 1140-s run is under a tenth of its count, and a run that starts from
 // the empty node has not reached the steady state after a 60-s warm-up. Neither is an error of
 // the analysis or of the simulator, but both make a correct simulator exceed the independent-
 // message tolerance. The calibration measures the design's own spread instead: every replicate
