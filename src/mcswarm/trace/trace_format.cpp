@@ -130,10 +130,10 @@ class SectionWriter {
   void pack_as(Packing packing) {
     if (packing == packing_ || smallest_) return;
     flush();
-    const auto [level, strategy] = zlib_parameters(packing);
+    const std::pair<int, int> parameters = zlib_parameters(packing);  // level, strategy
     int result = Z_BUF_ERROR;
     while (result == Z_BUF_ERROR) {  // deflateParams first finishes the current block
-      result = with_room([&] { return deflateParams(&stream_, level, strategy); });
+      result = with_room([&] { return deflateParams(&stream_, parameters.first, parameters.second); });
     }
     MCSWARM_ASSERT(result == Z_OK, "zlib deflateParams failed");
     packing_ = packing;
