@@ -19,6 +19,15 @@
 
 namespace mcswarm {
 
+namespace {
+
+/// The number of MAC buffers, whichever protocol the settings are for.
+std::size_t buffer_count_of(const MacSettings& mac) {
+  return std::visit([](const auto& settings) { return settings.buffers.size(); }, mac);
+}
+
+}  // namespace
+
 std::vector<Vec2> line_layout(std::size_t nodes, double spacing) {
   std::vector<Vec2> positions(nodes);
   for (std::size_t i = 0; i < nodes; ++i) positions[i] = {spacing * static_cast<double>(i), 0.0};
@@ -126,7 +135,7 @@ void RadioExperimentConfig::validate() const {
   }
   link.validate("radio.link");
   mcswarm::validate(mac, positions.size(), "radio.mac");
-  const std::size_t buffer_count = std::visit([](const auto& settings) { return settings.buffers.size(); }, mac);
+  const std::size_t buffer_count = buffer_count_of(mac);
   if (periods.size() != buffer_count) {
     fail("traffic: {} periods for {} MAC buffers (one period per buffer)", periods.size(), buffer_count);
   }
@@ -166,7 +175,7 @@ RadioExperimentConfig radio_experiment_config(const ExperimentConfig& config) {
   }
   experiment.link = config.link;
   experiment.mac = config.mac;
-  const std::size_t buffers = std::visit([](const auto& mac) { return mac.buffers.size(); }, config.mac);
+  const std::size_t buffers = buffer_count_of(config.mac);
   if (settings.periods.size() == 1) {
     experiment.periods.assign(buffers, settings.periods.front());
   } else if (settings.periods.size() == buffers) {
@@ -270,7 +279,7 @@ class MessageTracker {
 
 // Per node and buffer, the copies of one message that the MAC confirms one by one.
 std::vector<std::vector<std::uint32_t>> confirmed_copies_per_message(const MacSettings& mac, std::size_t nodes) {
-  const std::size_t buffers = std::visit([](const auto& settings) { return settings.buffers.size(); }, mac);
+  const std::size_t buffers = buffer_count_of(mac);
   std::vector<std::vector<std::uint32_t>> copies(nodes, std::vector<std::uint32_t>(buffers, 1));
   if (const auto* airtight = std::get_if<AirTightSettings>(&mac)) {
     for (std::size_t i = 0; i < nodes; ++i) {
