@@ -9,8 +9,9 @@ or run it:
     read_trace.py run.trace --at 600        JSON of the state at t = 600 s (poses, levels, targets,
                                             maps, metrics, the latest round of transmissions)
 
-A file that is not a valid trace raises TraceError (exit status 2) with a message naming the
-section and what is wrong.
+It reads format version 2, whose data comes in blocks of ticks; the blocks' data is appended into
+one Trace, as if the run had been written in one piece. A file that is not a valid trace raises
+TraceError (exit status 2) with a message naming the section (and its block) and what is wrong.
 """
 
 import argparse
@@ -23,13 +24,14 @@ import struct
 import sys
 import zlib
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 MAGIC = b"\x89MCSTRC\n"
-SECTIONS = ["HEAD", "ARNA", "POSE", "SLOT", "CRIT", "MAPS", "GOAL", "METR"]
+BLOCK_SECTIONS = ["BLCK", "POSE", "SLOT", "CRIT", "MAPS", "GOAL", "METR"]  # one block, in this order
 TICKS_PER_SECOND = 100
 UNKNOWN, FRONTIER, FREE, OCCUPIED = 0, 1, 2, 3
 STATUS_NAMES = ["Unknown", "Frontier", "Free", "Occupied"]
-
+LEVEL_NAMES = ["LO", "HI"]
+MAX_END_TICK = 2**31 - 1
 
 class TraceError(Exception):
     """The file is not a trace this reader can read; the message says why."""
@@ -90,16 +92,29 @@ class Reader:
             self.corrupt(f"{len(self.data) - self.at} unexpected bytes after the end of its data")
 
 
-class Ticks:
-    """Event ticks stored as differences, which must not pass the trace's end tick."""
+class Block:
+    """Block `index` of the trace: the ticks start < t <= end (block 0 also tick 0)."""
 
-    def __init__(self, reader, end):
-        self.reader, self.end, self.tick = reader, end, 0
+    def __init__(self, index, start, end):
+        self.index, self.start, self.end = index, start, end
+
+    def describe(self):
+        return f"block {self.index} (ticks {self.start}..{self.end})"
+
+
+class Ticks:
+    """Event ticks of one list in one block, stored as differences from the block's start tick:
+    none passes the block's end, and in every block but the first they are after its start."""
+
+    def __init__(self, reader, block):
+        self.reader, self.block, self.tick = reader, block, block.start
 
     def next(self, what):
         self.tick += self.reader.varint(what)
-        if self.tick > self.end:
-            self.reader.corrupt(f"{what} goes past the end tick {self.end}")
+        if self.tick > self.block.end:
+            self.reader.corrupt(f"{what} {self.tick} goes past the block's end tick {self.block.end}")
+        if self.block.index > 0 and self.tick == self.block.start:
+            self.reader.corrupt(f"{what} {self.tick} is the block's start tick, which belongs to the block before")
         return self.tick
 
 
@@ -162,7 +177,6 @@ def _read_box(r):
     return {"id": r.string("box id"), "centre": [r.f64("x"), r.f64("y")], "size": [r.f64("sx"), r.f64("sy")],
             "yaw_deg": r.i32("yaw")}
 
-
 def _head(r, t):
     t.program_version = r.string("program version")
     t.seed = r.u64("seed")
@@ -170,8 +184,12 @@ def _head(r, t):
     t.policy = r.string("policy")
     t.link_k = r.f64("link k")
     t.end_tick = r.u64("end tick")
-    if t.end_tick > 2**31 - 1:
+    if t.end_tick > MAX_END_TICK:
         r.corrupt(f"end tick {t.end_tick} is out of range")
+    t.block_length = r.u64("block length")
+    if t.block_length < 1:
+        r.corrupt("the block length is 0 ticks")
+    t.block_count = max(1, -(-t.end_tick // t.block_length))
 
 
 def _arena(r, t):
@@ -197,15 +215,34 @@ def _arena(r, t):
         t.robots.append({"id": robot_id, "position": [r.f64("x"), r.f64("y")], "yaw_deg": r.i32("yaw")})
     if not t.robots:
         r.corrupt("the arena has no robots")
+    # What the blocks append to (see Trace).
+    robots = t.robot_count()
+    t.pose_ticks, t.transmissions = [], []
+    t.pose_bits = [array.array("Q") for _ in range(3 * robots)]  # per series, until the last block
+    t.initial_levels, t.buffer_names, t.grid, t.metric_columns, t.metrics = None, None, None, None, {}
+    t.criticality_changes = [[] for _ in range(robots)]
+    t.map_changes = [[] for _ in range(robots)]
+    t.target_changes = [[] for _ in range(robots)]
 
 
-def _poses(r, t):
+def _block_range(r, t, block):
+    start, end = r.u64("start tick"), r.u64("end tick")
+    if (start, end) != (block.start, block.end):
+        other = start // t.block_length
+        hint = ""
+        if start % t.block_length == 0 and other != block.index and other < t.block_count:
+            hint = f"; that is the start of block {other}, so blocks are missing or out of order"
+        r.corrupt(f"it covers ticks {start}..{end}, but block {block.index} must cover ticks {block.start}..{block.end} "
+                  f"(block length {t.block_length}, end tick {t.end_tick}){hint}")
+
+
+def _poses(r, t, block):
     robots = t.robot_count()
     if r.u32("robot count") != robots:
         r.corrupt(f"its robot count differs from the arena's ({robots})")
     frames = r.count(r.u32("frame count"), 1 + 24 * robots, "frame count")
-    ticks = Ticks(r, t.end_tick)
-    t.pose_ticks = [ticks.next("frame tick") for _ in range(frames)]
+    ticks = Ticks(r, block)
+    t.pose_ticks.extend([ticks.next("frame tick") for _ in range(frames)])
     values = 3 * robots * frames
     planes = r.take(8 * values, "pose planes")
     interleaved = bytearray(8 * values)  # the deltas, 8 bytes each, series after series
@@ -214,21 +251,23 @@ def _poses(r, t):
     deltas = array.array("Q", bytes(interleaved))
     if sys.byteorder != "little":
         deltas.byteswap()
-    bits = array.array("Q")
-    for s in range(3 * robots):
-        bits.extend(itertools.accumulate(deltas[s * frames:(s + 1) * frames], operator.xor))
-    t.pose_values = array.array("d", bits.tobytes())  # series-major: (3 robot + component) * frames + frame
+    for s in range(3 * robots):  # each block's chains start from 0
+        t.pose_bits[s].extend(itertools.accumulate(deltas[s * frames:(s + 1) * frames], operator.xor))
 
 
-def _slots(r, t):
-    t.buffer_names = [r.string("buffer name") for _ in range(r.count(r.u32("buffer count"), 4, "buffer count"))]
+def _slots(r, t, block):
+    names = [r.string("buffer name") for _ in range(r.count(r.u32("buffer count"), 4, "buffer count"))]
+    if t.buffer_names is None:
+        t.buffer_names = names
+    elif names != t.buffer_names:
+        r.corrupt(f"its buffer names {names} differ from those of block 0 {t.buffer_names}")
     ticks = r.u64("tick count")
-    if ticks != t.end_tick:
-        r.corrupt(f"it covers {ticks} ticks, but the trace ends at tick {t.end_tick}")
+    if ticks != block.end - block.start:
+        r.corrupt(f"it covers {ticks} ticks, but {block.describe()} has {block.end - block.start}")
     robots = t.robot_count()
     mask_bytes = (robots + 7) // 8
     ticks_of = []  # the tick of every transmission, from the per-tick frame counts
-    for tick in range(1, ticks + 1):
+    for tick in range(block.start + 1, block.end + 1):
         frames = r.count(r.varint("frames in a tick"), 2 + mask_bytes, "frames in tick")
         if frames > robots:
             r.corrupt(f"tick {tick} has {frames} frames, more than the {robots} robots")
@@ -237,7 +276,6 @@ def _slots(r, t):
     senders = [r.varint("sender") for _ in range(total)]
     kinds = list(r.take(total, "frame kinds"))
     masks = r.take(total * mask_bytes, "receivers")
-    t.transmissions = []  # (tick, sender, kind, receivers as an int bit set)
     for i, (tick, sender, kind) in enumerate(zip(ticks_of, senders, kinds)):
         if sender >= robots:
             r.corrupt(f"tick {tick}: sender {sender} is not a robot")
@@ -248,75 +286,145 @@ def _slots(r, t):
             r.corrupt(f"tick {tick}: a receiver bit beyond the last robot is set")
         if receivers >> sender & 1:
             r.corrupt(f"tick {tick}: robot {sender} received its own frame")
-        t.transmissions.append((tick, sender, kind, receivers))
+        t.transmissions.append((tick, sender, kind, receivers))  # (tick, sender, kind, receivers as an int bit set)
 
 
-def _levels(r, t):
-    t.initial_levels, t.criticality_changes = [], []
-    for _ in range(t.robot_count()):
-        level = r.u8("initial level")
-        if level > 1:
-            r.corrupt(f"initial level {level} is neither LO nor HI")
-        t.initial_levels.append(level)
-        ticks, changes = Ticks(r, t.end_tick), []
+def _read_level(r, what):
+    level = r.u8(what)
+    if level > 1:
+        r.corrupt(f"{what} {level} is neither LO (0) nor HI (1)")
+    return level
+
+
+def _levels(r, t, block):
+    first = block.index == 0
+    if first:
+        t.initial_levels = []
+    for robot in range(t.robot_count()):
+        level = _read_level(r, "start level")
+        changes = t.criticality_changes[robot]
+        if first:
+            t.initial_levels.append(level)
+        else:
+            reached = changes[-1]["level"] if changes else t.initial_levels[robot]
+            if level != reached:
+                r.corrupt(f"robot {robot} starts the block at level {LEVEL_NAMES[level]}, but its changes up to tick "
+                          f"{block.start} reached {LEVEL_NAMES[reached]}")
+        ticks = Ticks(r, block)
         for _ in range(r.count(r.varint("change count"), 4, "change count")):
-            change = {"tick": ticks.next("change tick"), "level": r.u8("level"),
-                      "busy": r.varint("busy"), "failed": r.varint("failed")}
-            if change["level"] > 1:
-                r.corrupt(f"level {change['level']} is neither LO nor HI")
-            changes.append(change)
-        t.criticality_changes.append(changes)
+            changes.append({"tick": ticks.next("change tick"), "level": _read_level(r, "level"),
+                            "busy": r.varint("busy"), "failed": r.varint("failed")})
 
 
-def _maps(r, t):
-    t.grid = {"size": r.u32("grid size"), "cell_size": r.f64("cell size"), "offset": r.i32("grid offset")}
-    cells = t.grid["size"] ** 2
-    if not 0 < t.grid["size"] <= 4096:
-        r.corrupt(f"grid size {t.grid['size']} is out of range")
-    t.map_changes = []
-    for _ in range(t.robot_count()):
-        ticks, changes = Ticks(r, t.end_tick), []
+def _maps(r, t, block):
+    grid = {"size": r.u32("grid size"), "cell_size": r.f64("cell size"), "offset": r.i32("grid offset")}
+    if not 0 < grid["size"] <= 4096:
+        r.corrupt(f"grid size {grid['size']} is out of range")
+    if t.grid is None:
+        t.grid = grid
+    elif _grid_bits(grid) != _grid_bits(t.grid):
+        r.corrupt(f"its grid {grid} differs from that of block 0 {t.grid}")
+    cells = grid["size"] ** 2
+    for robot in range(t.robot_count()):
+        ticks, changes = Ticks(r, block), t.map_changes[robot]
         for _ in range(r.count(r.varint("change count"), 2, "change count")):
             tick = ticks.next("change tick")
             code = r.varint("cell and status")
             if code // 4 >= cells:
                 r.corrupt(f"cell {code // 4} is outside the grid")
             changes.append((tick, code // 4, code % 4))
-        t.map_changes.append(changes)
 
 
-def _goals(r, t):
+def _grid_bits(grid):
+    return grid["size"], struct.pack("<d", grid["cell_size"]), grid["offset"]
+
+
+def _goals(r, t, block):
     cells = t.grid["size"] ** 2
-    t.target_changes = []
-    for _ in range(t.robot_count()):
-        ticks, changes = Ticks(r, t.end_tick), []
+    for robot in range(t.robot_count()):
+        ticks, changes = Ticks(r, block), t.target_changes[robot]
         for _ in range(r.count(r.varint("target count"), 2, "target count")):
             tick = ticks.next("target tick")
             cell = r.varint("target cell")
             if cell >= cells:
                 r.corrupt(f"target cell {cell} is outside the grid")
             changes.append((tick, cell))
-        t.target_changes.append(changes)
 
 
-def _metrics(r, t):
+def _metrics(r, t, block):
     columns = []
     for _ in range(r.count(r.u32("column count"), 5, "column count")):
         name = r.string("column name")
         kind = r.u8("column type")
         if kind not in (0, 1):
             r.corrupt(f"column '{name}' has unknown type {kind}")
+        if name in (column[0] for column in columns):
+            r.corrupt(f"column '{name}' appears twice")
         columns.append((name, kind))
+    if t.metric_columns is None:
+        t.metric_columns = columns
+        t.metrics = {name: [] for name, _ in columns}
+    elif columns != t.metric_columns:
+        r.corrupt(f"its columns {columns} differ from those of block 0 {t.metric_columns}")
     rows = r.count(r.u32("row count"), 8 * max(len(columns), 1), "row count")
-    t.metrics = {}
     for name, kind in columns:
         values = array.array("d" if kind == 0 else "Q", r.take(8 * rows, name))
         if sys.byteorder != "little":
             values.byteswap()
-        t.metrics[name] = list(values)
+        if name == "time_s":
+            _check_sample_times(r, block, values)
+        t.metrics[name].extend(values)
 
 
-_READERS = dict(zip(SECTIONS, [_head, _arena, _poses, _slots, _levels, _maps, _goals, _metrics]))
+def _check_sample_times(r, block, times):
+    """The samples of a block are those of its ticks (sample t at tick 100 t), in order."""
+    low = -1 if block.index == 0 else block.start  # block 0 also holds tick 0
+    previous = None
+    for seconds in times:
+        tick = seconds * TICKS_PER_SECOND
+        if not low < tick <= block.end:
+            r.corrupt(f"the sample at time_s {seconds} (tick {tick:g}) is outside {block.describe()}")
+        if previous is not None and not seconds > previous:
+            r.corrupt(f"the sample at time_s {seconds} follows the one at {previous}")
+        previous = seconds
+
+
+_HEADER_READERS = {"HEAD": _head, "ARNA": _arena}
+_BLOCK_READERS = dict(zip(BLOCK_SECTIONS, [_block_range, _poses, _slots, _levels, _maps, _goals, _metrics]))
+BLOCK_LAYOUT = " ".join(BLOCK_SECTIONS)
+
+
+def _expected(t, position):
+    """The known section due at `position` (0 HEAD, 1 ARNA, then the blocks' sections) and its
+    block, or (None, None) after the last block."""
+    if position < 2:
+        return ["HEAD", "ARNA"][position], None
+    index, k = divmod(position - 2, len(BLOCK_SECTIONS))
+    if index >= t.block_count:
+        return None, None
+    return BLOCK_SECTIONS[k], Block(index, index * t.block_length, min((index + 1) * t.block_length, t.end_tick))
+
+
+def _blocks_described(t):
+    return f"{t.block_count} blocks of {t.block_length} ticks cover ticks 0..{t.end_tick}"
+
+
+def _inflate(stored, raw_size, label):
+    if raw_size > min(2**31, len(stored) * 1032 + 64):
+        raise TraceError(f"section {label} is corrupt: it declares {raw_size} bytes in {len(stored)} compressed bytes")
+    inflater = zlib.decompressobj(15 + 16)
+    try:
+        raw = inflater.decompress(stored, raw_size + 1)
+    except zlib.error as error:
+        raise TraceError(f"section {label} is corrupt: gzip data error ({error})") from None
+    if not inflater.eof:
+        raise TraceError(f"section {label} is corrupt: its gzip data ends early (truncated or damaged)"
+                         if len(raw) <= raw_size else f"section {label} is corrupt: it holds more than it declares")
+    if inflater.unused_data:
+        raise TraceError(f"section {label} is corrupt: {len(inflater.unused_data)} bytes after the end of its gzip data")
+    if len(raw) != raw_size:
+        raise TraceError(f"section {label} is corrupt: it holds {len(raw)} bytes, not the {raw_size} it declares")
+    return raw
 
 
 def decode_trace(data):
@@ -327,11 +435,12 @@ def decode_trace(data):
         raise TraceError("truncated: the file ends inside its 16-byte preamble")
     version, count = struct.unpack_from("<II", data, 8)
     if version != FORMAT_VERSION:
-        raise TraceError(f"format version {version}: this reader reads version {FORMAT_VERSION} only")
+        older = " (version 1 is the format before blocks, no longer read)" if version == 1 else ""
+        raise TraceError(f"format version {version}: this reader reads version {FORMAT_VERSION} only{older}")
     t = Trace()
     t.format_version = version
     t.sections = []  # (tag, stored bytes, raw bytes)
-    at, seen = 16, set()
+    at, position = 16, 0  # position: how many known sections have been read
     for index in range(count):
         if len(data) - at < 24:
             raise TraceError(f"truncated: section {index + 1} of {count} should start at byte {at}, but the file ends at byte {len(data)}")
@@ -343,38 +452,38 @@ def decode_trace(data):
         stored = data[at:at + stored_size]
         at += stored_size
         t.sections.append((tag, stored_size, raw_size))
-        if tag not in _READERS:
+        if tag not in _HEADER_READERS and tag not in _BLOCK_READERS:
             continue  # a later addition: skipped
+        expected, block = _expected(t, position)
+        if tag != expected:
+            if expected is None:
+                raise TraceError(f"section {tag} comes after the last block ({_blocks_described(t)})")
+            if block is None:
+                raise TraceError(f"section {tag} comes where section {expected} should be (a trace starts with HEAD and ARNA)")
+            raise TraceError(f"section {tag} comes where section {expected} of {block.describe()} should be "
+                             f"(each block is {BLOCK_LAYOUT}, in this order)")
+        position += 1
+        label = tag if block is None else f"{tag} of block {block.index}"
         if flags != 0:
-            raise TraceError(f"section {tag} has flags {flags:#x}, but version 1 defines none")
-        if tag in seen:
-            raise TraceError(f"section {tag} appears twice")
-        for earlier in SECTIONS[:SECTIONS.index(tag)]:
-            if earlier not in seen:
-                raise TraceError(f"section {tag} comes before section {earlier}, which it needs")
-        seen.add(tag)
-        if raw_size > min(2**31, stored_size * 1032 + 64):
-            raise TraceError(f"section {tag} is corrupt: it declares {raw_size} bytes in {stored_size} compressed bytes")
-        inflater = zlib.decompressobj(15 + 16)
-        try:
-            raw = inflater.decompress(stored, raw_size + 1)
-        except zlib.error as error:
-            raise TraceError(f"section {tag} is corrupt: gzip data error ({error})") from None
-        if not inflater.eof:
-            raise TraceError(f"section {tag} is corrupt: its gzip data ends early (truncated or damaged)"
-                             if len(raw) <= raw_size else f"section {tag} is corrupt: it holds more than it declares")
-        if inflater.unused_data:
-            raise TraceError(f"section {tag} is corrupt: {len(inflater.unused_data)} bytes after the end of its gzip data")
-        if len(raw) != raw_size:
-            raise TraceError(f"section {tag} is corrupt: it holds {len(raw)} bytes, not the {raw_size} it declares")
-        reader = Reader(raw, tag)
-        _READERS[tag](reader, t)
+            raise TraceError(f"section {label} has flags {flags:#x}, but version {FORMAT_VERSION} defines none")
+        reader = Reader(_inflate(stored, raw_size, label), label)
+        if block is None:
+            _HEADER_READERS[tag](reader, t)
+        else:
+            _BLOCK_READERS[tag](reader, t, block)
         reader.end()
     if at != len(data):
         raise TraceError(f"corrupt: {len(data) - at} bytes after its last section (byte {at})")
-    for tag in SECTIONS:
-        if tag not in seen:
-            raise TraceError(f"incomplete: it has no {tag} section")
+    expected, block = _expected(t, position)
+    if block is not None:
+        raise TraceError(f"incomplete: it ends before section {expected} of {block.describe()} ({_blocks_described(t)})")
+    if expected is not None:
+        raise TraceError(f"incomplete: it has no {expected} section")
+    bits = array.array("Q")
+    for series in t.pose_bits:
+        bits.extend(series)
+    del t.pose_bits
+    t.pose_values = array.array("d", bits.tobytes())  # series-major: (3 robot + component) * frames + frame
     return t
 
 
@@ -416,8 +525,13 @@ def summary(t):
              f"{len(t.pose_ticks)} pose frames, {len(t.transmissions)} transmissions, "
              f"{sum(map(len, t.criticality_changes))} criticality changes, {sum(map(len, t.map_changes))} map changes, "
              f"{sum(map(len, t.target_changes))} target changes, {len(t.metrics.get('time_s', []))} metric samples",
-             "sections (tag, stored bytes, raw bytes):"]
-    lines += [f"  {tag} {stored} {raw}" for tag, stored, raw in t.sections]
+             f"{t.block_count} blocks of {t.block_length} ticks",
+             "sections (tag, count, stored bytes, raw bytes):"]
+    totals = {}  # by tag, in the order of first appearance
+    for tag, stored, raw in t.sections:
+        count, stored_sum, raw_sum = totals.get(tag, (0, 0, 0))
+        totals[tag] = (count + 1, stored_sum + stored, raw_sum + raw)
+    lines += [f"  {tag} {count} {stored} {raw}" for tag, (count, stored, raw) in totals.items()]
     return "\n".join(lines)
 
 
