@@ -1,14 +1,18 @@
 // Decodes an mcswarm trace file (docs/trace-format.md) into typed arrays for the viewer.
 //
 // Runs in the browser and in node (both have DecompressionStream for the gzip sections). Every
-// length and value is checked; a file that is not a valid version-1 trace is a TraceError whose
-// message names the section and what is wrong. The result (see decodeTrace) keeps per-robot events
-// as parallel typed arrays, ordered by tick, so the viewer can binary-search them.
+// length and value is checked; a file that is not a valid version-2 trace is a TraceError whose
+// message names the section (and its block) and what is wrong. Version 2 comes in blocks of ticks;
+// their data is appended into one result (see decodeTrace), as if the run had been written in one
+// piece, which keeps per-robot events as parallel typed arrays, ordered by tick, so the viewer can
+// binary-search them.
 
-export const TRACE_FORMAT_VERSION = 1;
+export const TRACE_FORMAT_VERSION = 2;
 export const TICKS_PER_SECOND = 100;
 const MAGIC = [0x89, 0x4d, 0x43, 0x53, 0x54, 0x52, 0x43, 0x0a]; // "\x89MCSTRC\n"
-const SECTIONS = ['HEAD', 'ARNA', 'POSE', 'SLOT', 'CRIT', 'MAPS', 'GOAL', 'METR'];
+const HEADER_SECTIONS = ['HEAD', 'ARNA'];
+const BLOCK_SECTIONS = ['BLCK', 'POSE', 'SLOT', 'CRIT', 'MAPS', 'GOAL', 'METR']; // one block, in this order
+const LEVEL_NAMES = ['LO', 'HI'];
 
 export class TraceError extends Error {
   constructor(message) {
@@ -81,17 +85,62 @@ class SectionReader {
   }
 }
 
-/** Event ticks stored as differences, which must not pass the trace's end tick. */
-function tickReader(r, endTick) {
-  let tick = 0;
+/** Block `index` of a trace: the ticks start < t <= end (block 0 also tick 0). */
+function traceBlock(trace, index) {
+  const start = index * trace.blockLength;
+  return { index, start, end: Math.min(start + trace.blockLength, trace.endTick) };
+}
+
+function describeBlock(block) {
+  return `block ${block.index} (ticks ${block.start}..${block.end})`;
+}
+
+/**
+ * Event ticks of one list in one block, stored as differences from the block's start tick: none
+ * passes the block's end, and in every block but the first they are after its start.
+ */
+function tickReader(r, block) {
+  let tick = block.start;
   return (what) => {
     tick += r.varint(what);
-    if (tick > endTick) r.corrupt(`${what} goes past the end tick ${endTick}`);
+    if (tick > block.end) r.corrupt(`${what} ${tick} goes past the block's end tick ${block.end}`);
+    if (block.index > 0 && tick === block.start) r.corrupt(`${what} ${tick} is the block's start tick, which belongs to the block before`);
     return tick;
   };
 }
 
-async function gunzip(stored, tag) {
+/** The typed-array parts of one array that the blocks append to, joined after the last block. */
+class TypedParts {
+  constructor(Type) {
+    this.Type = Type;
+    this.parts = [];
+    this.length = 0;
+  }
+  push(part) {
+    this.parts.push(part);
+    this.length += part.length;
+  }
+  join() {
+    const out = new this.Type(this.length);
+    let at = 0;
+    for (const part of this.parts) {
+      out.set(part, at);
+      at += part.length;
+    }
+    return out;
+  }
+}
+
+/** Per robot, the parts of parallel event arrays (field name -> typed array type). */
+function eventParts(robots, fields) {
+  return Array.from({ length: robots }, () => Object.fromEntries(Object.entries(fields).map(([name, Type]) => [name, new TypedParts(Type)])));
+}
+
+function joinEvents(robots) {
+  return robots.map((fields) => Object.fromEntries(Object.entries(fields).map(([name, parts]) => [name, parts.join()])));
+}
+
+async function gunzip(stored, label) {
   // Written straight into the stream (a Blob would copy the bytes out of the page and back).
   const stream = new DecompressionStream('gzip');
   const writer = stream.writable.getWriter();
@@ -100,7 +149,7 @@ async function gunzip(stored, tag) {
   try {
     return new Uint8Array(await new Response(stream.readable).arrayBuffer());
   } catch (error) {
-    throw new TraceError(`section ${tag} is corrupt: its gzip data cannot be read (${error.message})`);
+    throw new TraceError(`section ${label} is corrupt: its gzip data cannot be read (${error.message})`);
   }
 }
 
@@ -108,7 +157,24 @@ function readBox(r) {
   return { id: r.string('box id'), x: r.f64('x'), y: r.f64('y'), sx: r.f64('size x'), sy: r.f64('size y'), yawDeg: r.i32('yaw') };
 }
 
-const readers = {
+function readLevel(r, what) {
+  const level = r.u8(what);
+  if (level > 1) r.corrupt(`${what} ${level} is neither LO (0) nor HI (1)`);
+  return level;
+}
+
+/** The samples of a block are those of its ticks (sample t at tick 100 t), in order. */
+function checkSampleTimes(r, block, times) {
+  const low = block.index === 0 ? -1 : block.start; // block 0 also holds tick 0
+  for (let i = 0; i < times.length; ++i) {
+    const tick = times[i] * TICKS_PER_SECOND;
+    if (!(tick > low && tick <= block.end)) r.corrupt(`the sample at time_s ${times[i]} (tick ${tick}) is outside ${describeBlock(block)}`);
+    if (i > 0 && !(times[i] > times[i - 1])) r.corrupt(`the sample at time_s ${times[i]} follows the one at ${times[i - 1]}`);
+  }
+}
+
+// HEAD and ARNA fill in `t`; the sections of a block append to `acc` (what decodeTrace joins).
+const headerReaders = {
   HEAD(r, t) {
     t.programVersion = r.string('program version');
     t.seed = r.u64('seed');
@@ -117,8 +183,11 @@ const readers = {
     t.linkK = r.f64('link k');
     t.endTick = r.u64('end tick');
     if (t.endTick > 2 ** 31 - 1) r.corrupt(`end tick ${t.endTick} is out of range`);
+    t.blockLength = r.u64('block length');
+    if (t.blockLength < 1) r.corrupt('the block length is 0 ticks');
+    t.blockCount = Math.max(1, Math.ceil(t.endTick / t.blockLength));
   },
-  ARNA(r, t) {
+  ARNA(r, t, acc) {
     t.halfExtent = r.f64('half extent');
     t.robotRadius = r.f64('robot radius');
     t.arenaSeed = r.u64('arena seed');
@@ -141,24 +210,50 @@ const readers = {
       t.robots.push({ id, x: r.f64('x'), y: r.f64('y'), yawDeg: r.i32('yaw') });
     }
     t.robotCount = robots;
+    Object.assign(acc, {
+      poseTicks: new TypedParts(Int32Array),
+      poses: new TypedParts(Float64Array),
+      txTicks: new TypedParts(Int32Array),
+      txSenders: new TypedParts(Uint16Array),
+      txKinds: new TypedParts(Uint8Array),
+      txReceivers: new TypedParts(Uint8Array),
+      levelReached: new Uint8Array(robots), // each robot's level after the blocks read so far
+      levelChanges: eventParts(robots, { ticks: Int32Array, levels: Uint8Array, busy: Uint32Array, failed: Uint32Array }),
+      mapChanges: eventParts(robots, { ticks: Int32Array, cells: Int32Array, statuses: Uint8Array }),
+      targets: eventParts(robots, { ticks: Int32Array, cells: Int32Array }),
+      metricColumns: null,
+      metrics: {},
+    });
   },
-  POSE(r, t) {
+};
+
+const blockReaders = {
+  BLCK(r, t, acc, block) {
+    const start = r.u64('start tick');
+    const end = r.u64('end tick');
+    if (start !== block.start || end !== block.end) {
+      const other = Math.floor(start / t.blockLength);
+      const hint = start % t.blockLength === 0 && other !== block.index && other < t.blockCount ? `; that is the start of block ${other}, so blocks are missing or out of order` : '';
+      r.corrupt(`it covers ticks ${start}..${end}, but block ${block.index} must cover ticks ${block.start}..${block.end} (block length ${t.blockLength}, end tick ${t.endTick})${hint}`);
+    }
+  },
+  POSE(r, t, acc, block) {
     const robots = t.robotCount;
     if (r.u32('robot count') !== robots) r.corrupt(`its robot count differs from the arena's (${robots})`);
     const frames = r.count(r.u32('frame count'), 1 + 24 * robots, 'frame count');
-    const next = tickReader(r, t.endTick);
-    t.poseTicks = new Int32Array(frames);
-    for (let f = 0; f < frames; ++f) t.poseTicks[f] = next('frame tick');
+    const next = tickReader(r, block);
+    const ticks = new Int32Array(frames);
+    for (let f = 0; f < frames; ++f) ticks[f] = next('frame tick');
     const values = 3 * robots * frames;
     const planes = r.take(8 * values, 'pose planes');
     // Each value's 8 bytes come from the 8 planes; the low and high 32-bit halves of the 64-bit
-    // XOR delta are undone series by series and written straight into the frame-major doubles:
-    // poses[(frame * robots + robot) * 3 + component].
+    // XOR delta are undone series by series (from 0 in each block) and written straight into the
+    // frame-major doubles: poses[(frame * robots + robot) * 3 + component].
     const p = [];
     for (let b = 0; b < 8; ++b) p.push(planes.subarray(b * values, (b + 1) * values));
     const [p0, p1, p2, p3, p4, p5, p6, p7] = p;
-    t.poses = new Float64Array(values);
-    const words = new Uint32Array(t.poses.buffer);
+    const poses = new Float64Array(values);
+    const words = new Uint32Array(poses.buffer);
     for (let s = 0; s < 3 * robots; ++s) {
       const robot = Math.floor(s / 3);
       const component = s % 3;
@@ -172,75 +267,93 @@ const readers = {
         words[k + 1] = hi;
       }
     }
+    acc.poseTicks.push(ticks);
+    acc.poses.push(poses);
   },
-  SLOT(r, t) {
+  SLOT(r, t, acc, block) {
     const buffers = r.count(r.u32('buffer count'), 4, 'buffer count');
-    t.bufferNames = [];
-    for (let i = 0; i < buffers; ++i) t.bufferNames.push(r.string('buffer name'));
+    const names = [];
+    for (let i = 0; i < buffers; ++i) names.push(r.string('buffer name'));
+    if (block.index === 0) t.bufferNames = names;
+    else if (names.join('\n') !== t.bufferNames.join('\n') || names.length !== t.bufferNames.length) {
+      r.corrupt(`its buffer names ${JSON.stringify(names)} differ from those of block 0 ${JSON.stringify(t.bufferNames)}`);
+    }
     const ticks = r.u64('tick count');
-    if (ticks !== t.endTick) r.corrupt(`it covers ${ticks} ticks, but the trace ends at tick ${t.endTick}`);
+    if (ticks !== block.end - block.start) r.corrupt(`it covers ${ticks} ticks, but ${describeBlock(block)} has ${block.end - block.start}`);
     r.count(ticks, 1, 'tick count');
     const robots = t.robotCount;
     const maskBytes = Math.ceil(robots / 8);
-    const perTick = new Uint32Array(ticks + 1);
+    const perTick = new Uint32Array(ticks); // frames in tick block.start + 1 + i
     let total = 0;
-    for (let tick = 1; tick <= ticks; ++tick) {
+    for (let i = 0; i < ticks; ++i) {
       const frames = r.count(r.varint('frames in a tick'), 2 + maskBytes, 'frames in tick');
-      if (frames > robots) r.corrupt(`tick ${tick} has ${frames} frames, more than the ${robots} robots`);
-      perTick[tick] = frames;
+      if (frames > robots) r.corrupt(`tick ${block.start + 1 + i} has ${frames} frames, more than the ${robots} robots`);
+      perTick[i] = frames;
       total += frames;
     }
     r.count(total, 2 + maskBytes, 'transmission count');
-    t.txTicks = new Int32Array(total);
-    for (let tick = 1, i = 0; tick <= ticks; ++tick) for (let k = 0; k < perTick[tick]; ++k) t.txTicks[i++] = tick;
-    t.txSenders = new Uint16Array(total);
+    const txTicks = new Int32Array(total);
+    for (let i = 0, k = 0; i < ticks; ++i) txTicks.fill(block.start + 1 + i, k, (k += perTick[i]));
+    const txSenders = new Uint16Array(total);
     for (let i = 0; i < total; ++i) {
       const sender = r.varint('sender');
-      if (sender >= robots) r.corrupt(`tick ${t.txTicks[i]}: sender ${sender} is not a robot`);
-      t.txSenders[i] = sender;
+      if (sender >= robots) r.corrupt(`tick ${txTicks[i]}: sender ${sender} is not a robot`);
+      txSenders[i] = sender;
     }
-    t.txKinds = r.take(total, 'frame kinds').slice();
+    const txKinds = r.take(total, 'frame kinds').slice();
     for (let i = 0; i < total; ++i) {
-      if (t.txKinds[i] > buffers) r.corrupt(`tick ${t.txTicks[i]}: frame kind ${t.txKinds[i]} names no buffer`);
+      if (txKinds[i] > buffers) r.corrupt(`tick ${txTicks[i]}: frame kind ${txKinds[i]} names no buffer`);
     }
     t.maskBytes = maskBytes;
-    t.txReceivers = r.take(total * maskBytes, 'receivers').slice();
+    const txReceivers = r.take(total * maskBytes, 'receivers').slice();
     for (let i = 0; i < total; ++i) {
-      const sender = t.txSenders[i];
-      if ((t.txReceivers[i * maskBytes + (sender >> 3)] >> (sender & 7)) & 1) {
-        r.corrupt(`tick ${t.txTicks[i]}: robot ${sender} received its own frame`);
+      const sender = txSenders[i];
+      if ((txReceivers[i * maskBytes + (sender >> 3)] >> (sender & 7)) & 1) {
+        r.corrupt(`tick ${txTicks[i]}: robot ${sender} received its own frame`);
       }
-      if (robots % 8 !== 0 && t.txReceivers[(i + 1) * maskBytes - 1] >> (robots % 8)) {
-        r.corrupt(`tick ${t.txTicks[i]}: a receiver bit beyond the last robot is set`);
+      if (robots % 8 !== 0 && txReceivers[(i + 1) * maskBytes - 1] >> (robots % 8)) {
+        r.corrupt(`tick ${txTicks[i]}: a receiver bit beyond the last robot is set`);
       }
     }
+    acc.txTicks.push(txTicks);
+    acc.txSenders.push(txSenders);
+    acc.txKinds.push(txKinds);
+    acc.txReceivers.push(txReceivers);
   },
-  CRIT(r, t) {
-    t.initialLevels = new Uint8Array(t.robotCount);
-    t.levelChanges = [];
+  CRIT(r, t, acc, block) {
+    if (block.index === 0) t.initialLevels = new Uint8Array(t.robotCount);
     for (let robot = 0; robot < t.robotCount; ++robot) {
-      t.initialLevels[robot] = readLevel(r, 'initial level');
+      const level = readLevel(r, 'start level');
+      if (block.index === 0) t.initialLevels[robot] = level;
+      else if (level !== acc.levelReached[robot]) {
+        r.corrupt(`robot ${robot} starts the block at level ${LEVEL_NAMES[level]}, but its changes up to tick ${block.start} reached ${LEVEL_NAMES[acc.levelReached[robot]]}`);
+      }
+      acc.levelReached[robot] = level;
       const count = r.count(r.varint('change count'), 4, 'change count');
-      const next = tickReader(r, t.endTick);
+      const next = tickReader(r, block);
       const changes = { ticks: new Int32Array(count), levels: new Uint8Array(count), busy: new Uint32Array(count), failed: new Uint32Array(count) };
       for (let i = 0; i < count; ++i) {
         changes.ticks[i] = next('change tick');
         changes.levels[i] = readLevel(r, 'level');
         changes.busy[i] = r.varint('busy');
         changes.failed[i] = r.varint('failed');
+        acc.levelReached[robot] = changes.levels[i];
       }
-      t.levelChanges.push(changes);
+      for (const [name, values] of Object.entries(changes)) acc.levelChanges[robot][name].push(values);
     }
   },
-  MAPS(r, t) {
+  MAPS(r, t, acc, block) {
     const size = r.u32('grid size');
     if (size === 0 || size > 4096) r.corrupt(`grid size ${size} is out of range`);
-    t.grid = { size, cellSize: r.f64('cell size'), offset: r.i32('grid offset') };
+    const grid = { size, cellSize: r.f64('cell size'), offset: r.i32('grid offset') };
+    if (block.index === 0) t.grid = grid;
+    else if (grid.size !== t.grid.size || !Object.is(grid.cellSize, t.grid.cellSize) || grid.offset !== t.grid.offset) {
+      r.corrupt(`its grid ${JSON.stringify(grid)} differs from that of block 0 ${JSON.stringify(t.grid)}`);
+    }
     const cells = size * size;
-    t.mapChanges = [];
     for (let robot = 0; robot < t.robotCount; ++robot) {
       const count = r.count(r.varint('change count'), 2, 'change count');
-      const next = tickReader(r, t.endTick);
+      const next = tickReader(r, block);
       const changes = { ticks: new Int32Array(count), cells: new Int32Array(count), statuses: new Uint8Array(count) };
       for (let i = 0; i < count; ++i) {
         changes.ticks[i] = next('change tick');
@@ -250,55 +363,70 @@ const readers = {
         changes.cells[i] = cell;
         changes.statuses[i] = code % 4;
       }
-      t.mapChanges.push(changes);
+      for (const [name, values] of Object.entries(changes)) acc.mapChanges[robot][name].push(values);
     }
   },
-  GOAL(r, t) {
+  GOAL(r, t, acc, block) {
     const cells = t.grid.size * t.grid.size;
-    t.targets = [];
     for (let robot = 0; robot < t.robotCount; ++robot) {
       const count = r.count(r.varint('target count'), 2, 'target count');
-      const next = tickReader(r, t.endTick);
+      const next = tickReader(r, block);
       const changes = { ticks: new Int32Array(count), cells: new Int32Array(count) };
       for (let i = 0; i < count; ++i) {
         changes.ticks[i] = next('target tick');
         changes.cells[i] = r.varint('target cell');
         if (changes.cells[i] >= cells) r.corrupt(`target cell ${changes.cells[i]} is outside the grid`);
       }
-      t.targets.push(changes);
+      for (const [name, values] of Object.entries(changes)) acc.targets[robot][name].push(values);
     }
   },
-  METR(r, t) {
+  METR(r, t, acc, block) {
     const columns = [];
     for (let i = r.count(r.u32('column count'), 5, 'column count'); i > 0; --i) {
       const name = r.string('column name');
       const type = r.u8('column type');
       if (type > 1) r.corrupt(`column '${name}' has unknown type ${type}`);
+      if (columns.some((column) => column.name === name)) r.corrupt(`column '${name}' appears twice`);
       columns.push({ name, type });
     }
+    const signature = JSON.stringify(columns);
+    if (block.index === 0) {
+      acc.metricColumns = signature;
+      for (const { name } of columns) acc.metrics[name] = new TypedParts(Float64Array);
+    } else if (signature !== acc.metricColumns) {
+      r.corrupt(`its columns ${signature} differ from those of block 0 ${acc.metricColumns}`);
+    }
     const rows = r.count(r.u32('row count'), 8 * Math.max(columns.length, 1), 'row count');
-    t.metrics = {};
     for (const { name, type } of columns) {
       const values = new Float64Array(rows);
       for (let i = 0; i < rows; ++i) values[i] = type === 0 ? r.f64(name) : r.u64(name);
-      t.metrics[name] = values;
+      if (name === 'time_s') checkSampleTimes(r, block, values);
+      acc.metrics[name].push(values);
     }
   },
 };
 
-function readLevel(r, what) {
-  const level = r.u8(what);
-  if (level > 1) r.corrupt(`${what} ${level} is neither LO (0) nor HI (1)`);
-  return level;
+/** The known section due at `position` (0 HEAD, 1 ARNA, then the blocks' sections) and its block (null for HEAD and ARNA); tag null after the last block. */
+function expectedSection(trace, position) {
+  if (position < HEADER_SECTIONS.length) return { tag: HEADER_SECTIONS[position], block: null };
+  const index = Math.floor((position - HEADER_SECTIONS.length) / BLOCK_SECTIONS.length);
+  if (index >= trace.blockCount) return { tag: null, block: null };
+  return { tag: BLOCK_SECTIONS[(position - HEADER_SECTIONS.length) % BLOCK_SECTIONS.length], block: traceBlock(trace, index) };
+}
+
+function describeBlocks(trace) {
+  return `${trace.blockCount} blocks of ${trace.blockLength} ticks cover ticks 0..${trace.endTick}`;
 }
 
 /**
  * Decodes trace bytes (a Uint8Array). Returns an object with the header (programVersion, seed,
- * configText, policy, linkK, endTick), the arena (halfExtent, robotRadius, walls, obstacles,
- * robots, robotCount), poses (poseTicks, poses frame-major x/y/yaw), transmissions (txTicks,
- * txSenders, txKinds, txReceivers with maskBytes bytes each, bufferNames), per-robot initialLevels
- * and levelChanges, grid and per-robot mapChanges and targets, and metrics by column name.
- * `timings`, if given, receives per section the milliseconds spent inflating and parsing it.
+ * configText, policy, linkK, endTick, blockLength, blockCount), the arena (halfExtent,
+ * robotRadius, walls, obstacles, robots, robotCount), poses (poseTicks, poses frame-major
+ * x/y/yaw), transmissions (txTicks, txSenders, txKinds, txReceivers with maskBytes bytes each,
+ * bufferNames), per-robot initialLevels and levelChanges, grid and per-robot mapChanges and
+ * targets, and metrics by column name: the whole run, the blocks' data appended in order.
+ * `timings`, if given, receives per section tag the milliseconds spent inflating and parsing its
+ * sections (summed over the blocks).
  */
 export async function decodeTrace(bytes, timings = null) {
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
@@ -308,11 +436,13 @@ export async function decodeTrace(bytes, timings = null) {
   if (bytes.length < 16) throw new TraceError('truncated: the file ends inside its 16-byte preamble');
   const version = view.getUint32(8, true);
   if (version !== TRACE_FORMAT_VERSION) {
-    throw new TraceError(`format version ${version}: this viewer reads version ${TRACE_FORMAT_VERSION} only`);
+    const older = version === 1 ? ' (version 1 is the format before blocks, no longer read)' : '';
+    throw new TraceError(`format version ${version}: this viewer reads version ${TRACE_FORMAT_VERSION} only${older}`);
   }
   const count = view.getUint32(12, true);
   const trace = { formatVersion: version };
-  const seen = new Set();
+  const acc = {};
+  let position = 0; // how many known sections have been read
   let at = 16;
   for (let index = 0; index < count; ++index) {
     if (bytes.length - at < 24) {
@@ -328,26 +458,41 @@ export async function decodeTrace(bytes, timings = null) {
     }
     const stored = bytes.subarray(at, at + storedSize);
     at += storedSize;
-    if (!SECTIONS.includes(tag)) continue; // a later addition: skipped
-    if (flags !== 0) throw new TraceError(`section ${tag} has flags ${flags}, but version 1 defines none`);
-    if (seen.has(tag)) throw new TraceError(`section ${tag} appears twice`);
-    for (const earlier of SECTIONS.slice(0, SECTIONS.indexOf(tag))) {
-      if (!seen.has(earlier)) throw new TraceError(`section ${tag} comes before section ${earlier}, which it needs`);
+    if (!HEADER_SECTIONS.includes(tag) && !BLOCK_SECTIONS.includes(tag)) continue; // a later addition: skipped
+    const expected = expectedSection(trace, position);
+    if (tag !== expected.tag) {
+      if (expected.tag === null) throw new TraceError(`section ${tag} comes after the last block (${describeBlocks(trace)})`);
+      if (expected.block === null) throw new TraceError(`section ${tag} comes where section ${expected.tag} should be (a trace starts with HEAD and ARNA)`);
+      throw new TraceError(`section ${tag} comes where section ${expected.tag} of ${describeBlock(expected.block)} should be (each block is ${BLOCK_SECTIONS.join(' ')}, in this order)`);
     }
-    seen.add(tag);
+    ++position;
+    const label = expected.block === null ? tag : `${tag} of block ${expected.block.index}`;
+    if (flags !== 0) throw new TraceError(`section ${label} has flags ${flags}, but version ${TRACE_FORMAT_VERSION} defines none`);
     if (rawSize > Math.min(2 ** 31, storedSize * 1032 + 64)) {
-      throw new TraceError(`section ${tag} is corrupt: it declares ${rawSize} bytes in ${storedSize} compressed bytes`);
+      throw new TraceError(`section ${label} is corrupt: it declares ${rawSize} bytes in ${storedSize} compressed bytes`);
     }
     const started = performance.now();
-    const raw = await gunzip(stored, tag);
+    const raw = await gunzip(stored, label);
     const inflated = performance.now();
-    if (raw.length !== rawSize) throw new TraceError(`section ${tag} is corrupt: it holds ${raw.length} bytes, not the ${rawSize} it declares`);
-    const reader = new SectionReader(raw, tag);
-    readers[tag](reader, trace);
+    if (raw.length !== rawSize) throw new TraceError(`section ${label} is corrupt: it holds ${raw.length} bytes, not the ${rawSize} it declares`);
+    const reader = new SectionReader(raw, label);
+    if (expected.block === null) headerReaders[tag](reader, trace, acc);
+    else blockReaders[tag](reader, trace, acc, expected.block);
     reader.end();
-    if (timings) timings[tag] = { inflateMs: inflated - started, parseMs: performance.now() - inflated };
+    if (timings) {
+      const spent = (timings[tag] ??= { inflateMs: 0, parseMs: 0 });
+      spent.inflateMs += inflated - started;
+      spent.parseMs += performance.now() - inflated;
+    }
   }
   if (at !== bytes.length) throw new TraceError(`corrupt: ${bytes.length - at} bytes after its last section (byte ${at})`);
-  for (const tag of SECTIONS) if (!seen.has(tag)) throw new TraceError(`incomplete: it has no ${tag} section`);
+  const missing = expectedSection(trace, position);
+  if (missing.block !== null) throw new TraceError(`incomplete: it ends before section ${missing.tag} of ${describeBlock(missing.block)} (${describeBlocks(trace)})`);
+  if (missing.tag !== null) throw new TraceError(`incomplete: it has no ${missing.tag} section`);
+  for (const name of ['poseTicks', 'poses', 'txTicks', 'txSenders', 'txKinds', 'txReceivers']) trace[name] = acc[name].join();
+  trace.levelChanges = joinEvents(acc.levelChanges);
+  trace.mapChanges = joinEvents(acc.mapChanges);
+  trace.targets = joinEvents(acc.targets);
+  trace.metrics = Object.fromEntries(Object.entries(acc.metrics).map(([name, parts]) => [name, parts.join()]));
   return trace;
 }
