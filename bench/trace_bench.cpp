@@ -4,8 +4,8 @@
 //   BM_Run/plain        the run alone, as run_experiment does it;
 //   BM_Run/traced       the same with a trace recorded and written to a file (what
 //                       `mcswarm run --trace` adds); the ratio of the two medians is the overhead;
-//   BM_RecordOnly       the run with the recorder observing every tick, without writing;
-//   BM_EncodeTrace      turning the recorded trace into file bytes (sections, gzip);
+//   BM_RecordToMemory   the run with the recorder writing the trace's bytes to memory, not a file;
+//   BM_EncodeTrace      turning a whole trace into file bytes (what `mcswarm view` does to embed one);
 //   BM_DecodeTrace      reading those bytes back (what `mcswarm view` does to check a trace).
 // The trace's size is reported as the counter trace_bytes.
 #include <benchmark/benchmark.h>
@@ -49,22 +49,26 @@ void BM_Run(benchmark::State& state, bool traced) {
 BENCHMARK_CAPTURE(BM_Run, plain, false)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(7)->ReportAggregatesOnly(true);
 BENCHMARK_CAPTURE(BM_Run, traced, true)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(7)->ReportAggregatesOnly(true);
 
-Trace recorded_trace() {
+/// The trace file's bytes of the paper's run, recorded into memory.
+std::string recorded_bytes() {
   const ExperimentConfig config = paper_run();
   Simulation simulation(config);
-  TraceRecorder recorder(simulation.spec(), {});
+  std::string bytes;
+  TraceRecorder recorder(simulation.spec(), {}, [&bytes](std::string_view b) { bytes.append(b); });
   recorder.observe(simulation.spec(), simulation.state());
   while (simulation.now() < Tick(config.duration.count())) {
     simulation.step();
     recorder.observe(simulation.spec(), simulation.state());
   }
-  return recorder.trace();
+  return bytes;
 }
 
-void BM_RecordOnly(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(recorded_trace().poses.back());
+Trace recorded_trace() { return decode_trace(recorded_bytes(), "bench"); }
+
+void BM_RecordToMemory(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(recorded_bytes().size());
 }
-BENCHMARK(BM_RecordOnly)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_RecordToMemory)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_EncodeTrace(benchmark::State& state) {
   const Trace trace = recorded_trace();
@@ -79,7 +83,7 @@ void BM_EncodeTrace(benchmark::State& state) {
 BENCHMARK(BM_EncodeTrace)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_DecodeTrace(benchmark::State& state) {
-  const std::string encoded = encode_trace(recorded_trace());
+  const std::string encoded = recorded_bytes();
   for (auto _ : state) benchmark::DoNotOptimize(decode_trace(encoded, "bench").poses.back());
 }
 BENCHMARK(BM_DecodeTrace)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);

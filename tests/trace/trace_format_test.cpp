@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/trace/trace_recorder.hpp"
 #include "../test_support.hpp"
+#include "recorded_trace.hpp"
 
 namespace mcswarm {
 namespace {
@@ -18,21 +20,20 @@ namespace {
 using ::testing::HasSubstr;
 using testing::failure_of;
 
-Trace recorded(int seconds, std::uint64_t seed = 3) {
+/// The bytes the recorder writes for a run of `seconds` (blocks of `block_length` ticks).
+std::string recorded_bytes(int seconds, std::uint64_t seed = 3, Ticks block_length = TraceSettings{}.block_length) {
   SimulationSettings settings;
   settings.seed = seed;
   settings.duration = seconds_to_ticks(seconds);
   Simulation simulation(settings);
-  TraceRecorder recorder(simulation.spec(), TraceHeader{.program_version = "0.1.0-test", .seed = 0,
-                                                        .config_text = "[experiment]\nseed = 3\n", .policy = "mixed",
-                                                        .link_k = 0.25, .end_tick = {}});
-  recorder.observe(simulation.spec(), simulation.state());
-  while (simulation.now() < Tick(settings.duration.count())) {
-    simulation.step();
-    recorder.observe(simulation.spec(), simulation.state());
-  }
-  return recorder.trace();
+  return testing::record_trace_bytes(simulation,
+                                     TraceHeader{.program_version = "0.1.0-test", .seed = 0,
+                                                 .config_text = "[experiment]\nseed = 3\n", .policy = "mixed",
+                                                 .link_k = 0.25, .end_tick = {}},
+                                     TraceSettings{.block_length = block_length});
 }
+
+Trace recorded(int seconds, std::uint64_t seed = 3) { return decode_trace(recorded_bytes(seconds, seed), "recorded"); }
 
 bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
@@ -95,6 +96,35 @@ TEST(TraceFormat, RoundTripKeepsEveryValue) {
   expect_same_trace(trace, decode_trace(bytes, "memory"));
 }
 
+// The recorder writes blocks as the run goes; encode_trace cuts a whole trace into blocks. The two
+// must agree byte for byte, whatever the block length (one tick, one that does not divide the run,
+// one longer than the run).
+TEST(TraceFormat, TheRecordersBlocksAreTheWholeTracesBlocks) {
+  for (const Ticks block_length : {Ticks(1), Ticks(350), Ticks(1000), Ticks(5000)}) {
+    const std::string streamed = recorded_bytes(25, 3, block_length);
+    const Trace trace = decode_trace(streamed, "streamed");
+    EXPECT_EQ(trace.header.block_length, block_length);
+    EXPECT_EQ(trace_block_count(trace.header), static_cast<std::size_t>((2500 + block_length.count() - 1) / block_length.count()));
+    EXPECT_TRUE(encode_trace(trace) == streamed) << "block length " << block_length.count();
+  }
+}
+
+TEST(TraceFormat, BlocksCoverTheRunWithoutGapsOrOverlaps) {
+  TraceHeader header;
+  header.end_tick = Tick(2500);
+  header.block_length = Ticks(1000);
+  ASSERT_EQ(trace_block_count(header), 3u);
+  EXPECT_EQ(trace_block_range(header, 0), (TraceBlockRange{Tick(0), Tick(1000)}));
+  EXPECT_EQ(trace_block_range(header, 1), (TraceBlockRange{Tick(1000), Tick(2000)}));
+  EXPECT_EQ(trace_block_range(header, 2), (TraceBlockRange{Tick(2000), Tick(2500)}));
+  EXPECT_TRUE(holds(trace_block_range(header, 0), Tick(0)));
+  EXPECT_TRUE(holds(trace_block_range(header, 0), Tick(1000)));
+  EXPECT_FALSE(holds(trace_block_range(header, 1), Tick(1000)));
+  header.end_tick = Tick(0);  // a run of no ticks is one block holding tick 0
+  ASSERT_EQ(trace_block_count(header), 1u);
+  EXPECT_EQ(trace_block_range(header, 0), (TraceBlockRange{Tick(0), Tick(0)}));
+}
+
 TEST(TraceFormat, TheSmallestCompressionReadsTheSame) {
   const Trace trace = recorded(60);
   const std::string fastest = encode_trace(trace);
@@ -106,7 +136,7 @@ TEST(TraceFormat, TheSmallestCompressionReadsTheSame) {
 TEST(TraceFormat, RoundTripThroughAFile) {
   const Trace trace = recorded(5);
   const auto path = std::filesystem::temp_directory_path() / "mcswarm-trace-format-test.trace";
-  write_trace_file(path, trace);
+  write_file_atomically(path, encode_trace(trace));
   expect_same_trace(trace, read_trace_file(path));
   std::filesystem::remove(path);
   EXPECT_THAT(failure_of([&] { (void)read_trace_file(path); }), HasSubstr("cannot read the trace file"));
@@ -120,12 +150,12 @@ std::string with_u32(std::string bytes, std::size_t offset, std::uint32_t value)
 
 TEST(TraceFormat, OtherVersionsAreRefusedByName) {
   const std::string bytes = encode_trace(recorded(2));
-  const std::string older = failure_of([&] { (void)decode_trace(with_u32(bytes, 8, 0), "old.trace"); });
-  EXPECT_THAT(older, HasSubstr("'old.trace' has format version 0"));
-  EXPECT_THAT(older, HasSubstr("reads version 1 only"));
+  const std::string older = failure_of([&] { (void)decode_trace(with_u32(bytes, 8, 1), "old.trace"); });
+  EXPECT_THAT(older, HasSubstr("'old.trace' has format version 1"));
+  EXPECT_THAT(older, HasSubstr("reads version 2 only"));
   EXPECT_THAT(older, HasSubstr("re-create the trace"));
-  const std::string newer = failure_of([&] { (void)decode_trace(with_u32(bytes, 8, 2), "new.trace"); });
-  EXPECT_THAT(newer, HasSubstr("format version 2"));
+  const std::string newer = failure_of([&] { (void)decode_trace(with_u32(bytes, 8, 3), "new.trace"); });
+  EXPECT_THAT(newer, HasSubstr("format version 3"));
   EXPECT_THAT(newer, HasSubstr("newer mcswarm"));
 }
 
@@ -166,17 +196,83 @@ TEST(TraceFormat, ACorruptedByteIsAnErrorOrChangesNothing) {
   EXPECT_GT(errors, bytes.size() * 9 / 10);
 }
 
+/// Where each section of `bytes` starts (its 24-byte header), in order.
+std::vector<std::size_t> section_offsets(const std::string& bytes) {
+  std::vector<std::size_t> offsets;
+  for (std::size_t at = 16; at < bytes.size();) {
+    offsets.push_back(at);
+    std::uint64_t stored = 0;
+    for (std::size_t i = 0; i < 8; ++i) stored |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(bytes[at + 8 + i])) << (8 * i);
+    at += 24 + static_cast<std::size_t>(stored);
+  }
+  return offsets;
+}
+
 TEST(TraceFormat, UnknownSectionsAreSkippedAndMissingOnesNamed) {
-  const std::string bytes = encode_trace(recorded(2));
+  const Trace trace = recorded(2);
+  const std::string bytes = encode_trace(trace);
+  const std::vector<std::size_t> offsets = section_offsets(bytes);
+  ASSERT_EQ(offsets.size(), 9u);  // HEAD, ARNA, one block of seven
+  // A section of an unknown tag (a later addition) between ARNA and the block is skipped.
+  std::string extended = with_u32(bytes, 12, 10);
+  extended.insert(offsets[2], std::string("XTRA\0\0\0\0\3\0\0\0\0\0\0\0\3\0\0\0\0\0\0\0abc", 27));
+  expect_same_trace(trace, decode_trace(extended, "x.trace"));
   // Rename the first section (HEAD): a reader skips it as unknown, then misses it.
   std::string renamed = bytes;
   renamed.replace(16, 4, "XTRA");
-  EXPECT_THAT(failure_of([&] { (void)decode_trace(renamed, "x.trace"); }), HasSubstr("comes before section HEAD"));
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(renamed, "x.trace"); }),
+              HasSubstr("section 2 is ARNA, but HEAD (the header) should come here"));
   // Declare one section more than there is.
-  EXPECT_THAT(failure_of([&] { (void)decode_trace(with_u32(bytes, 12, 9), "x.trace"); }), HasSubstr("truncated"));
-  // Declare one fewer: the last section's bytes are left over.
-  EXPECT_THAT(failure_of([&] { (void)decode_trace(with_u32(bytes, 12, 7), "x.trace"); }),
-              HasSubstr("bytes after its last section"));
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(with_u32(bytes, 12, 10), "x.trace"); }), HasSubstr("truncated"));
+  // Declare one fewer: the last section is missing, its bytes are left over.
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(with_u32(bytes, 12, 8), "x.trace"); }),
+              HasSubstr("without section METR (block 1 of 1, ticks 0..200)"));
+}
+
+TEST(TraceFormat, BlocksMustBeThoseOfTheHeader) {
+  const Trace trace = decode_trace(recorded_bytes(25, 3, Ticks(1000)), "recorded");
+  const std::string bytes = encode_trace(trace);
+  const std::vector<std::size_t> offsets = section_offsets(bytes);
+  ASSERT_EQ(offsets.size(), 2u + 3u * 7u);
+  // The second block left out (and the count lowered to match): the third comes where it should be.
+  std::string missing = with_u32(bytes, 12, 2 + 2 * 7);
+  missing.erase(offsets[9], offsets[16] - offsets[9]);
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(missing, "x.trace"); }),
+              HasSubstr("covers ticks 2000..2500, but by the header this block covers 1000..2000"));
+  // Blocks swapped.
+  std::string swapped = bytes.substr(0, offsets[9]) + bytes.substr(offsets[16]) + bytes.substr(offsets[9], offsets[16] - offsets[9]);
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(swapped, "x.trace"); }), HasSubstr("by the header this block covers"));
+  // A section of a block in the wrong place.
+  std::string out_of_order = bytes;
+  std::swap_ranges(out_of_order.begin() + static_cast<std::ptrdiff_t>(offsets[3]), out_of_order.begin() + static_cast<std::ptrdiff_t>(offsets[3] + 4),
+                   out_of_order.begin() + static_cast<std::ptrdiff_t>(offsets[4]));
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(out_of_order, "x.trace"); }),
+              HasSubstr("section 4 is SLOT, but POSE (block 1 of 3, ticks 0..1000) should come here"));
+  // A block after the last one the header announces.
+  std::string extra = with_u32(bytes, 12, 2 + 4 * 7) + bytes.substr(offsets[16]);
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(extra, "x.trace"); }), HasSubstr("comes after the last block the header announces"));
+}
+
+TEST(TraceFormat, ABlocksStartLevelMustContinueTheChanges) {
+  const Trace trace = decode_trace(recorded_bytes(25, 3, Ticks(1000)), "recorded");
+  const auto written_with_start_level = [&](Criticality robot0_in_block2) {
+    std::string bytes;
+    TraceWriter writer([&bytes](std::string_view b) { bytes.append(b); });
+    writer.begin(trace);
+    for (std::size_t b = 0; b < trace_block_count(trace.header); ++b) {
+      Trace block = trace_block(trace, trace_block_range(trace.header, b));
+      if (b == 1) block.initial_criticality[0] = robot0_in_block2;
+      writer.write_block(block);
+    }
+    EXPECT_TRUE(writer.complete());
+    return bytes;
+  };
+  const Criticality reached = trace_block(trace, trace_block_range(trace.header, 1)).initial_criticality[0];
+  expect_same_trace(trace, decode_trace(written_with_start_level(reached), "same.trace"));
+  const Criticality other = reached == Criticality::kLo ? Criticality::kHi : Criticality::kLo;
+  EXPECT_THAT(failure_of([&] { (void)decode_trace(written_with_start_level(other), "x.trace"); }),
+              HasSubstr(fmt::format("robot 0 starts the block at {}, but its changes so far left it at {}", to_string(other),
+                                    to_string(reached))));
 }
 
 TEST(TraceFormat, SamplesNeedEveryMetricColumn) {

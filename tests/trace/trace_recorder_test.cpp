@@ -10,6 +10,7 @@
 
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/trace/trace_format.hpp"
+#include "recorded_trace.hpp"
 
 namespace mcswarm {
 namespace {
@@ -38,18 +39,16 @@ struct Observed {
   Tick half;
 };
 
-/// Runs `settings` with a recorder, and observes the same run independently.
-std::pair<Trace, Observed> record(const SimulationSettings& settings) {
+/// Runs `settings` with a recorder, and observes the same run independently; the trace is the
+/// one read back from the recorder's bytes.
+std::pair<Trace, Observed> record(const SimulationSettings& settings, const TraceSettings& trace_settings = {}) {
   Simulation simulation(settings);
-  TraceRecorder recorder(simulation.spec(), TraceHeader{.program_version = "test", .seed = 0, .config_text = "# test",
-                                                        .policy = "mixed", .link_k = 0.25, .end_tick = {}});
   Observed observed;
   const std::size_t robots = simulation.spec().robot_count();
   observed.receptions.assign(robots, 0);
   observed.half = Tick(settings.duration.count() / 2);
   const auto observe = [&] {
     const SimulationState& state = simulation.state();
-    recorder.observe(simulation.spec(), state);
     if (state.now.count() % 10 == 0 || state.now.count() == settings.duration.count()) {
       std::vector<Pose> poses;
       for (const BodyState& body : state.bodies) poses.push_back(body.pose);
@@ -69,12 +68,11 @@ std::pair<Trace, Observed> record(const SimulationSettings& settings) {
       }
     }
   };
-  observe();
-  while (simulation.now() < Tick(settings.duration.count())) {
-    simulation.step();
-    observe();
-  }
-  Trace trace = recorder.trace();
+  const std::string bytes = testing::record_trace_bytes(
+      simulation,
+      TraceHeader{.program_version = "test", .seed = 0, .config_text = "# test", .policy = "mixed", .link_k = 0.25, .end_tick = {}},
+      trace_settings, observe);
+  Trace trace = decode_trace(bytes, "recorded");
   // Final state checks need the simulation: keep them here.
   const SimulationState& state = simulation.state();
   for (std::size_t r = 0; r < robots; ++r) {
@@ -185,22 +183,34 @@ TEST(TraceRecorder, RecordsTheRunsOwnValues) {
 
 TEST(TraceRecorder, SameRunSameBytes) {
   const SimulationSettings settings = short_run(ConstantCohesion{}, 0.5, 2, 20);
-  EXPECT_EQ(encode_trace(record(settings).first), encode_trace(record(settings).first));
+  const auto bytes = [&] {
+    Simulation simulation(settings);
+    return testing::record_trace_bytes(simulation, {});
+  };
+  EXPECT_EQ(bytes(), bytes());
+}
+
+// Blocks change how the file is cut, never what it holds: the same run recorded in blocks of one
+// tick, of an odd length and of more than the run reads back the same.
+TEST(TraceRecorder, TheBlockLengthDoesNotChangeTheTrace) {
+  const SimulationSettings settings = short_run(MixedCriticalityCohesion{}, 1.0, 4, 30);
+  Trace reference = record(settings).first;
+  for (const Ticks block_length : {Ticks(1), Ticks(777), Ticks(100000)}) {
+    Trace trace = record(settings, TraceSettings{.block_length = block_length}).first;
+    EXPECT_EQ(trace.header.block_length, block_length);
+    trace.header.block_length = reference.header.block_length;
+    EXPECT_TRUE(encode_trace(trace) == encode_trace(reference)) << "block length " << block_length.count();
+  }
 }
 
 TEST(TraceRecorder, RecordsTheLastTickWhenTheIntervalDoesNotDivideTheRun) {
   const SimulationSettings settings = short_run(NoCohesion{}, 0.25, 1, 2);
-  Simulation simulation(settings);
-  TraceRecorder recorder(simulation.spec(), {}, TraceSettings{.pose_interval = Ticks(30)});
-  recorder.observe(simulation.spec(), simulation.state());
-  while (simulation.now() < Tick(200)) {
-    simulation.step();
-    recorder.observe(simulation.spec(), simulation.state());
-  }
-  EXPECT_EQ(recorder.trace().pose_ticks,
+  EXPECT_EQ(record(settings, TraceSettings{.pose_interval = Ticks(30)}).first.pose_ticks,
             (std::vector<Tick>{Tick(0), Tick(30), Tick(60), Tick(90), Tick(120), Tick(150), Tick(180), Tick(200)}));
-  const TraceSettings never{.pose_interval = Ticks(0)};
-  EXPECT_THROW(TraceRecorder(simulation.spec(), {}, never), Error);
+  Simulation simulation(settings);
+  const auto sink = [](std::string_view) {};
+  EXPECT_THROW(TraceRecorder(simulation.spec(), {}, sink, TraceSettings{.pose_interval = Ticks(0)}), Error);
+  EXPECT_THROW(TraceRecorder(simulation.spec(), {}, sink, TraceSettings{.block_length = Ticks(0)}), Error);
 }
 
 TEST(TraceRecorder, NaiveBroadcastHasNoCriticalityChanges) {

@@ -1,7 +1,10 @@
 #include "mcswarm/experiment/run.hpp"
 
 #include <string>
+#include <string_view>
 
+#include "mcswarm/core/assert.hpp"
+#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/core/version.hpp"
 
 namespace mcswarm {
@@ -45,9 +48,14 @@ RunFunction make_run_function(ConfigSource source) {
 
 Simulation run_experiment(const ExperimentConfig& config, const RunOptions& options) {
   Simulation simulation(config);
+  // The trace goes to its file while the run goes on (a temporary, moved into place at the end,
+  // so an interrupted or failed run leaves no partial trace).
+  std::optional<OutputFile> trace_file;
   std::optional<TraceRecorder> recorder;
   if (options.trace) {
-    recorder.emplace(simulation.spec(), make_trace_header(config, options.trace->config_text), options.trace->settings);
+    trace_file.emplace(options.trace->path, "trace file");
+    recorder.emplace(simulation.spec(), make_trace_header(config, options.trace->config_text),
+                     [&trace_file](std::string_view bytes) { trace_file->write(bytes); }, options.trace->settings);
   }
   const auto observe = [&] {
     if (recorder) recorder->observe(simulation.spec(), simulation.state());
@@ -59,7 +67,10 @@ Simulation run_experiment(const ExperimentConfig& config, const RunOptions& opti
     simulation.step();
     observe();
   }
-  if (recorder) write_trace_file(options.trace->path, recorder->trace());
+  if (recorder) {
+    MCSWARM_ASSERT(recorder->complete(), "the trace recorder saw the run to its end");
+    trace_file->commit();
+  }
   return simulation;
 }
 

@@ -22,7 +22,7 @@
 
 namespace mcswarm {
 
-/// Record the run and write its trace (docs/trace-format.md) when it ends.
+/// Record the run into a trace file (docs/trace-format.md), written as the run goes on.
 struct TraceRequest {
   std::filesystem::path path;
   std::string config_text;  ///< what the trace records as the run's config (effective_config_text)

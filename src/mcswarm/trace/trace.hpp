@@ -2,8 +2,9 @@
 //
 // A run is deterministic, so a trace is not needed to reproduce it; it is what lets a person watch
 // it (the browser viewer in viewer/) or a script analyse it without re-simulating. The recorder
-// (trace_recorder.hpp) fills a Trace while the run goes on; trace_format.hpp writes it to a file
-// and reads it back, in the documented format of docs/trace-format.md. Every value is the
+// (trace_recorder.hpp) writes a trace file while the run goes on, one block of ticks at a time (a
+// Trace holding just that block's data); trace_format.hpp reads a file back into one Trace of the
+// whole run, and writes a whole Trace, in the documented format of docs/trace-format.md. Every value is the
 // simulation's own, bit for bit, at the instants it is recorded:
 //
 //  * the header: program version, seed, the resolved config text, the policy and k for labels;
@@ -40,6 +41,7 @@ struct TraceHeader {
   std::string policy;           ///< cohesion policy name, a label for viewers (the config is authoritative)
   double link_k = 0.0;          ///< the link model's k, a label for viewers
   Tick end_tick;                ///< the last tick the trace covers
+  Ticks block_length{1000};     ///< the file holds the trace in blocks of this many ticks (docs/trace-format.md)
   friend bool operator==(const TraceHeader&, const TraceHeader&) = default;
 };
 
@@ -106,7 +108,7 @@ struct Trace {
   std::vector<Transmission> transmissions;   ///< ascending tick, then sender
   std::vector<std::uint8_t> receiver_bits;   ///< receiver_mask_bytes() per transmission: bit r%8 of byte r/8
 
-  std::vector<Criticality> initial_criticality;                   ///< per robot, at tick 0
+  std::vector<Criticality> initial_criticality;                   ///< per robot, at tick 0 (a block: at its start)
   std::vector<std::vector<CriticalityChange>> criticality_changes;  ///< per robot
   TraceGrid grid;
   std::vector<std::vector<MapChange>> map_changes;        ///< per robot, in the order they happened

@@ -15,7 +15,6 @@
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
-#include "mcswarm/core/output_file.hpp"
 #include "mcswarm/core/version.hpp"
 
 namespace mcswarm {
@@ -42,9 +41,10 @@ constexpr Tag kCriticalityTag{'C', 'R', 'I', 'T'};
 constexpr Tag kMapsTag{'M', 'A', 'P', 'S'};
 constexpr Tag kGoalTag{'G', 'O', 'A', 'L'};
 constexpr Tag kMetricsTag{'M', 'E', 'T', 'R'};
-/// In the order they are written; a reader needs all of them and skips tags it does not know.
-constexpr std::array<Tag, 8> kSectionOrder{kHeadTag, kArenaTag, kPoseTag, kSlotTag,
-                                           kCriticalityTag, kMapsTag, kGoalTag, kMetricsTag};
+constexpr Tag kBlockTag{'B', 'L', 'C', 'K'};
+/// The sections of one block, in the order they are written (after HEAD and ARNA). A reader needs
+/// all of them and skips tags it does not know.
+constexpr std::array<Tag, 7> kBlockSections{kBlockTag, kPoseTag, kSlotTag, kCriticalityTag, kMapsTag, kGoalTag, kMetricsTag};
 
 constexpr std::uint8_t kBoxObstacle = 0;
 constexpr std::uint8_t kCylinderObstacle = 1;
@@ -66,65 +66,70 @@ enum class Packing : std::uint8_t {
   kStored,     ///< zlib level 0: stored as is, for data that does not compress
 };
 
-/// The compressed bytes of one section, in fixed-size chunks that are reused from section to
-/// section. A section's size is only known at its end, and it must be written after a header that
-/// states it; collecting it in chunks (allocated once, never copied to grow) keeps writing a trace
-/// to about the memory of its largest compressed section, touched once. (Fresh memory is the main
-/// cost of recording a trace, more than deflating it: see bench/trace_bench.cpp.)
-class CompressedChunks {
+/// The bytes of one block being written (the sections' headers and gzip members), in one buffer
+/// that is reused from block to block: after the first few blocks it has reached the size of the
+/// largest and no fresh memory is touched again. (Fresh memory is the main cost of recording a
+/// trace, more than deflating it: see bench/trace_bench.cpp.) Unlike a std::string it does not
+/// zero the room it hands to zlib.
+class OutputBytes {
  public:
-  /// Forgets the bytes, keeps the chunks.
-  void clear() {
-    for (Chunk& chunk : chunks_) chunk.used = 0;
-    current_ = 0;
-  }
+  void clear() { size_ = 0; }
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] std::string_view view() const { return {bytes_.get(), size_}; }
 
-  /// Free space for zlib to write into (the rest of the current chunk, or a next one).
+  /// Free space of at least `minimum` bytes at the end.
   std::pair<char*, std::size_t> space(std::size_t minimum) {
-    if (current_ < chunks_.size() && kChunkSize - chunks_[current_].used >= minimum) {
-      Chunk& chunk = chunks_[current_];
-      return {chunk.bytes.get() + chunk.used, kChunkSize - chunk.used};
+    if (capacity_ - size_ < minimum) {
+      const std::size_t capacity = std::max({capacity_ * 2, size_ + minimum, kInitialCapacity});
+      auto grown = std::make_unique_for_overwrite<char[]>(capacity);
+      if (size_ > 0) std::memcpy(grown.get(), bytes_.get(), size_);
+      bytes_ = std::move(grown);
+      capacity_ = capacity;
     }
-    if (current_ < chunks_.size()) ++current_;
-    if (current_ == chunks_.size()) chunks_.push_back({std::make_unique_for_overwrite<char[]>(kChunkSize), 0});
-    return {chunks_[current_].bytes.get(), kChunkSize};
+    return {bytes_.get() + size_, capacity_ - size_};
   }
-  /// zlib wrote `bytes` at the start of the space last handed out.
-  void commit(std::size_t bytes) { chunks_[current_].used += bytes; }
-
-  template <class Sink>
-  void write_to(Sink& sink) const {
-    for (const Chunk& chunk : chunks_) {
-      if (chunk.used > 0) sink(std::string_view(chunk.bytes.get(), chunk.used));
-    }
+  /// `bytes` were written at the start of the space last handed out.
+  void commit(std::size_t bytes) { size_ += bytes; }
+  void append(std::string_view bytes) {
+    std::memcpy(space(bytes.size()).first, bytes.data(), bytes.size());
+    commit(bytes.size());
+  }
+  /// Overwrites bytes already written, at `offset`.
+  void overwrite(std::size_t offset, std::string_view bytes) {
+    MCSWARM_ASSERT(offset + bytes.size() <= size_, "overwriting past the end of the output");
+    std::memcpy(bytes_.get() + offset, bytes.data(), bytes.size());
   }
 
  private:
-  static constexpr std::size_t kChunkSize = std::size_t{1} << 18;
-  struct Chunk {
-    std::unique_ptr<char[]> bytes;
-    std::size_t used = 0;
-  };
-  std::vector<Chunk> chunks_;
-  std::size_t current_ = 0;
+  static constexpr std::size_t kInitialCapacity = std::size_t{1} << 16;
+  std::unique_ptr<char[]> bytes_;
+  std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
 };
 
-/// Writes one section as one gzip member (RFC 1952: no file name, modification time 0, so the
-/// bytes depend only on the data) into `out`. Values go into a small buffer that is deflated
-/// whenever it fills up or the packing changes, so a section is never held whole uncompressed.
+/// Writes sections, each as one gzip member (RFC 1952: no file name, modification time 0, so the
+/// bytes depend only on the data), into an OutputBytes. Values go into a small buffer that is
+/// deflated whenever it fills up or the packing changes, so a section is never held whole
+/// uncompressed. One zlib stream serves every section (reset in between), so its tables are
+/// allocated once.
 class SectionWriter {
  public:
   /// With TraceCompression::kSmallest every part is deflated at zlib level 9, whatever it asks for.
-  SectionWriter(TraceCompression compression, CompressedChunks& out)
-      : smallest_(compression == TraceCompression::kSmallest), out_(out) {
-    out_.clear();
+  explicit SectionWriter(TraceCompression compression) : smallest_(compression == TraceCompression::kSmallest) {
     const auto [level, strategy] = zlib_parameters(Packing::kDeflate);
     MCSWARM_ASSERT(deflateInit2(&stream_, level, Z_DEFLATED, 15 + 16, 8, strategy) == Z_OK, "zlib deflateInit2 failed");
-    buffer_.reserve(kBufferSize);
+    buffer_ = std::make_unique_for_overwrite<char[]>(kBufferSize);
   }
   SectionWriter(const SectionWriter&) = delete;
   SectionWriter& operator=(const SectionWriter&) = delete;
   ~SectionWriter() { deflateEnd(&stream_); }
+
+  /// Starts a section whose gzip member goes to the end of `out`.
+  void start(OutputBytes& out) {
+    MCSWARM_ASSERT(deflateReset(&stream_) == Z_OK, "zlib deflateReset failed");
+    out_ = &out;
+    used_ = 0;
+  }
 
   /// The bytes written from now on are packed as `packing`.
   void pack_as(Packing packing) {
@@ -140,8 +145,8 @@ class SectionWriter {
   }
 
   void u8(std::uint8_t v) {
-    buffer_.push_back(static_cast<char>(v));
-    if (buffer_.size() >= kBufferSize) flush();
+    if (used_ == kBufferSize) flush();
+    buffer_[used_++] = static_cast<char>(v);
   }
   void u16(std::uint16_t v) { little_endian(v); }
   void u32(std::uint32_t v) { little_endian(v); }
@@ -150,19 +155,21 @@ class SectionWriter {
   void f64(double v) { little_endian(std::bit_cast<std::uint64_t>(v)); }
   /// Unsigned LEB128: 7 bits per byte, low bits first, high bit set on every byte but the last.
   void varint(std::uint64_t v) {
+    if (kBufferSize - used_ < kMaxVarintBytes) flush();
     while (v >= 0x80) {
-      u8(static_cast<std::uint8_t>(v | 0x80));
+      buffer_[used_++] = static_cast<char>(v | 0x80);
       v >>= 7;
     }
-    u8(static_cast<std::uint8_t>(v));
+    buffer_[used_++] = static_cast<char>(v);
   }
   void string(std::string_view s) {
     u32(count32(s.size()));
     raw(s);
   }
   void raw(std::string_view s) {
-    if (buffer_.size() + s.size() <= kBufferSize) {
-      buffer_.append(s);
+    if (s.size() <= kBufferSize - used_) {
+      std::memcpy(buffer_.get() + used_, s.data(), s.size());
+      used_ += s.size();
       return;
     }
     flush();
@@ -170,16 +177,18 @@ class SectionWriter {
   }
 
   /// The section's bytes before compression.
-  [[nodiscard]] std::uint64_t raw_size() const { return stream_.total_in + buffer_.size(); }
+  [[nodiscard]] std::uint64_t raw_size() const { return stream_.total_in + used_; }
 
-  /// Ends the gzip member; returns its size (its bytes are in the chunks given to the constructor).
+  /// Ends the section's gzip member (back to the default packing); returns its size.
   std::uint64_t finish() {
+    pack_as(Packing::kDeflate);
     flush();
     int result = Z_OK;
     while (result != Z_STREAM_END) {
       result = with_room([&] { return deflate(&stream_, Z_FINISH); });
       MCSWARM_ASSERT(result == Z_OK || result == Z_STREAM_END || result == Z_BUF_ERROR, "zlib deflate failed");
     }
+    out_ = nullptr;
     return stream_.total_out;
   }
 
@@ -190,6 +199,7 @@ class SectionWriter {
 
  private:
   static constexpr std::size_t kBufferSize = std::size_t{1} << 16;
+  static constexpr std::size_t kMaxVarintBytes = 10;
 
   std::pair<int, int> zlib_parameters(Packing packing) const {
     if (smallest_) return {9, Z_DEFAULT_STRATEGY};
@@ -207,8 +217,8 @@ class SectionWriter {
   }
 
   void flush() {
-    deflate_bytes(buffer_);
-    buffer_.clear();
+    deflate_bytes({buffer_.get(), used_});
+    used_ = 0;
   }
 
   void deflate_bytes(std::string_view bytes) {
@@ -223,20 +233,24 @@ class SectionWriter {
   /// more), then counts what it wrote.
   template <class ZlibCall>
   int with_room(ZlibCall&& call) {
-    constexpr std::size_t kMinimum = 1024;
-    const auto [space, size] = out_.space(kMinimum);
+    MCSWARM_ASSERT(out_ != nullptr, "a section writer writes between start() and finish()");
+    const auto [space, size] = out_->space(kMinimumRoom);
     stream_.next_out = reinterpret_cast<Bytef*>(space);
-    stream_.avail_out = static_cast<uInt>(size);
+    stream_.avail_out = static_cast<uInt>(std::min<std::size_t>(size, std::numeric_limits<uInt>::max()));
+    const uInt offered = stream_.avail_out;
     const int result = call();
-    out_.commit(size - stream_.avail_out);
+    out_->commit(offered - stream_.avail_out);
     return result;
   }
 
+  static constexpr std::size_t kMinimumRoom = std::size_t{1} << 12;
+
   bool smallest_;
-  CompressedChunks& out_;
+  OutputBytes* out_ = nullptr;
   z_stream stream_{};
   Packing packing_ = Packing::kDeflate;
-  std::string buffer_;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t used_ = 0;
 };
 
 std::uint32_t count32(std::size_t n) { return SectionWriter::count32(n); }
@@ -257,6 +271,7 @@ void head_section(const Trace& trace, SectionWriter& w) {
   w.string(trace.header.policy);
   w.f64(trace.header.link_k);
   w.u64(static_cast<std::uint64_t>(trace.header.end_tick.count()));
+  w.u64(static_cast<std::uint64_t>(trace.header.block_length.count()));
 }
 
 void arena_section(const Trace& trace, SectionWriter& w) {
@@ -299,18 +314,30 @@ double component(const Pose& pose, std::size_t c) { return c == 0 ? pose.positio
 // low planes are close to random: those with at most half zero bytes are stored as they are,
 // which costs some space and saves most of the time deflating them would take. (One plane at a
 // time, so that the packing changes rarely: each change costs zlib a reset of its tables.)
-void pose_section(const Trace& trace, SectionWriter& w) {
+/// Writes the tick of each event of a list as the difference from the previous one (the first
+/// from the block's start), checking that it is in the block.
+class TickDeltas {
+ public:
+  explicit TickDeltas(const TraceBlockRange& range) : range_(range), previous_(range.first.count()) {}
+  void write(SectionWriter& w, Tick tick) {
+    MCSWARM_ASSERT(tick.count() >= previous_ && holds(range_, tick), "trace events must be in tick order, in their block");
+    w.varint(static_cast<std::uint64_t>(tick.count() - previous_));
+    previous_ = tick.count();
+  }
+
+ private:
+  TraceBlockRange range_;
+  std::int64_t previous_;
+};
+
+void pose_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
   const std::size_t robots = trace.robot_count();
   const std::size_t frames = trace.pose_ticks.size();
   MCSWARM_ASSERT(trace.poses.size() == frames * robots, "trace poses do not match frames x robots");
   w.u32(count32(robots));
   w.u32(count32(frames));
-  std::int64_t previous_tick = 0;
-  for (const Tick tick : trace.pose_ticks) {
-    MCSWARM_ASSERT(tick.count() >= previous_tick, "trace pose ticks must ascend");
-    w.varint(static_cast<std::uint64_t>(tick.count() - previous_tick));
-    previous_tick = tick.count();
-  }
+  TickDeltas ticks(range);
+  for (const Tick tick : trace.pose_ticks) ticks.write(w, tick);
   // Plane by plane, each computed from the poses (the XORs are cheap; a copy of all of them
   // would be fresh memory the size of the section).
   std::string plane(kPoseComponents * robots * frames, '\0');
@@ -332,53 +359,37 @@ void pose_section(const Trace& trace, SectionWriter& w) {
     w.pack_as(2 * zeros > plane.size() ? Packing::kRunLength : Packing::kStored);
     w.raw(plane);
   }
-  w.pack_as(Packing::kDeflate);
 }
 
 // Transmissions, column by column (each column compresses on its own): frames per tick, then
 // every sender, every kind, and every receiver set. The receiver sets are close to random and are
 // stored as they are.
-void slot_section(const Trace& trace, SectionWriter& w) {
+void slot_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
   const std::size_t mask_bytes = trace.receiver_mask_bytes();
   MCSWARM_ASSERT(trace.receiver_bits.size() == trace.transmissions.size() * mask_bytes,
                  "trace receiver bits do not match the transmissions");
   w.u32(count32(trace.buffer_names.size()));
   for (const std::string& name : trace.buffer_names) w.string(name);
-  const std::int64_t ticks = trace.header.end_tick.count();
-  w.u64(static_cast<std::uint64_t>(ticks));
+  w.u64(static_cast<std::uint64_t>((range.last - range.first).count()));
   std::size_t next = 0;
-  for (std::int64_t t = 1; t <= ticks; ++t) {
+  for (Tick t = range.first + Ticks(1); t <= range.last; ++t) {
     const std::size_t first = next;
-    while (next < trace.transmissions.size() && trace.transmissions[next].tick.count() == t) ++next;
+    while (next < trace.transmissions.size() && trace.transmissions[next].tick == t) ++next;
     w.varint(next - first);
   }
-  MCSWARM_ASSERT(next == trace.transmissions.size(), "trace transmissions outside ticks 1..end, or not in tick order");
+  MCSWARM_ASSERT(next == trace.transmissions.size(), "trace transmissions outside their block, or not in tick order");
   for (const Transmission& transmission : trace.transmissions) w.varint(transmission.sender.value());
   for (const Transmission& transmission : trace.transmissions) w.u8(transmission.kind);
   w.pack_as(Packing::kStored);
   w.raw({reinterpret_cast<const char*>(trace.receiver_bits.data()), trace.receiver_bits.size()});
-  w.pack_as(Packing::kDeflate);
 }
 
-/// Writes the tick of each event as the difference from the previous one (the first from 0).
-class TickDeltas {
- public:
-  void write(SectionWriter& w, Tick tick) {
-    MCSWARM_ASSERT(tick.count() >= previous_, "trace events must be in tick order");
-    w.varint(static_cast<std::uint64_t>(tick.count() - previous_));
-    previous_ = tick.count();
-  }
-
- private:
-  std::int64_t previous_ = 0;
-};
-
-void criticality_section(const Trace& trace, SectionWriter& w) {
+void criticality_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
   for (std::size_t r = 0; r < trace.robot_count(); ++r) {
     w.u8(static_cast<std::uint8_t>(trace.initial_criticality[r]));
     const auto& changes = trace.criticality_changes[r];
     w.varint(changes.size());
-    TickDeltas ticks;
+    TickDeltas ticks(range);
     for (const CriticalityChange& change : changes) {
       ticks.write(w, change.tick);
       w.u8(static_cast<std::uint8_t>(change.level));
@@ -394,14 +405,14 @@ std::uint64_t linear_cell(const TraceGrid& grid, CellIndex cell) {
   return static_cast<std::uint64_t>(cell.cx) * static_cast<std::uint64_t>(grid.size) + static_cast<std::uint64_t>(cell.cy);
 }
 
-void maps_section(const Trace& trace, SectionWriter& w) {
+void maps_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
   w.u32(static_cast<std::uint32_t>(trace.grid.size));
   w.f64(trace.grid.cell_size);
   w.i32(trace.grid.offset);
   for (std::size_t r = 0; r < trace.robot_count(); ++r) {
     const auto& changes = trace.map_changes[r];
     w.varint(changes.size());
-    TickDeltas ticks;
+    TickDeltas ticks(range);
     for (const MapChange& change : changes) {
       ticks.write(w, change.tick);
       w.varint(linear_cell(trace.grid, change.cell) * 4 + static_cast<std::uint64_t>(change.status));
@@ -409,11 +420,11 @@ void maps_section(const Trace& trace, SectionWriter& w) {
   }
 }
 
-void goal_section(const Trace& trace, SectionWriter& w) {
+void goal_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
   for (std::size_t r = 0; r < trace.robot_count(); ++r) {
     const auto& changes = trace.target_changes[r];
     w.varint(changes.size());
-    TickDeltas ticks;
+    TickDeltas ticks(range);
     for (const TargetChange& change : changes) {
       ticks.write(w, change.tick);
       w.varint(linear_cell(trace.grid, change.cell));
@@ -425,13 +436,19 @@ std::size_t column_length(const TraceMetricColumn& column) {
   return std::visit([](const auto& values) { return values.size(); }, column.values);
 }
 
-void metrics_section(const Trace& trace, SectionWriter& w) {
+/// How many per-second samples a block holds: those at its whole seconds (ticks 100, 200, ...).
+std::size_t samples_in(const TraceBlockRange& range) {
+  return static_cast<std::size_t>(range.last.count() / kTicksPerSecond - range.first.count() / kTicksPerSecond);
+}
+
+void metrics_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
   w.u32(count32(trace.metrics.size()));
   for (const TraceMetricColumn& column : trace.metrics) {
     w.string(column.name);
     w.u8(std::holds_alternative<std::vector<double>>(column.values) ? kFloat64Column : kUint64Column);
   }
   const std::size_t rows = trace.metrics.empty() ? 0 : column_length(trace.metrics.front());
+  MCSWARM_ASSERT(trace.metrics.empty() || rows == samples_in(range), "a trace block holds the samples of its whole seconds");
   w.u32(count32(rows));
   for (const TraceMetricColumn& column : trace.metrics) {
     MCSWARM_ASSERT(column_length(column) == rows, "trace metric columns of different lengths");
@@ -443,15 +460,9 @@ void metrics_section(const Trace& trace, SectionWriter& w) {
   }
 }
 
-void write_section(const Tag& tag, const Trace& trace, SectionWriter& w) {
-  if (tag == kHeadTag) head_section(trace, w);
-  else if (tag == kArenaTag) arena_section(trace, w);
-  else if (tag == kPoseTag) pose_section(trace, w);
-  else if (tag == kSlotTag) slot_section(trace, w);
-  else if (tag == kCriticalityTag) criticality_section(trace, w);
-  else if (tag == kMapsTag) maps_section(trace, w);
-  else if (tag == kGoalTag) goal_section(trace, w);
-  else metrics_section(trace, w);
+void block_section(const TraceBlockRange& range, SectionWriter& w) {
+  w.u64(static_cast<std::uint64_t>(range.first.count()));
+  w.u64(static_cast<std::uint64_t>(range.last.count()));
 }
 
 /// The little-endian bytes of `v`.
@@ -460,32 +471,153 @@ std::string_view le_bytes(const T& v) {
   return {reinterpret_cast<const char*>(&v), sizeof(T)};
 }
 
-/// Writes the whole file to `sink`, section by section.
-template <class Sink>
-void write_trace(const Trace& trace, TraceCompression compression, Sink&& sink) {
-  MCSWARM_ASSERT(trace.initial_criticality.size() == trace.robot_count() &&
-                     trace.criticality_changes.size() == trace.robot_count() &&
-                     trace.map_changes.size() == trace.robot_count() && trace.target_changes.size() == trace.robot_count(),
-                 "a trace needs one event list per robot");
-  sink(kTraceMagic);
-  const std::uint32_t version = kTraceFormatVersion;
-  const std::uint32_t sections = count32(kSectionOrder.size());
-  sink(le_bytes(version));
-  sink(le_bytes(sections));
-  CompressedChunks stored;
-  for (const Tag& tag : kSectionOrder) {
-    SectionWriter section(compression, stored);
-    write_section(tag, trace, section);
+}  // namespace
+
+// ---- TraceWriter ------------------------------------------------------------------------------
+
+struct TraceWriter::State {
+  State(Sink s, TraceCompression compression) : sink(std::move(s)), section(compression) {}
+
+  /// One section at the end of `out`: its header (sizes filled in at the end) and gzip member.
+  template <class Write>
+  void write_section(const Tag& tag, Write&& write) {
+    const std::size_t header_at = out.size();
+    out.append(std::string_view("\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0", kSectionHeaderSize));
+    section.start(out);
+    write(section);
     const std::uint64_t raw_size = section.raw_size();
     const std::uint64_t stored_size = section.finish();
-    const std::uint32_t flags = 0;  // none defined in version 1
-    sink(tag_text(tag));
-    sink(le_bytes(flags));
-    sink(le_bytes(stored_size));
-    sink(le_bytes(raw_size));
-    stored.write_to(sink);
+    const std::uint32_t flags = 0;  // none defined in version 2
+    out.overwrite(header_at, tag_text(tag));
+    out.overwrite(header_at + 4, le_bytes(flags));
+    out.overwrite(header_at + 8, le_bytes(stored_size));
+    out.overwrite(header_at + 16, le_bytes(raw_size));
   }
+  void hand_over() {
+    sink(out.view());
+    out.clear();
+  }
+
+  Sink sink;
+  SectionWriter section;
+  OutputBytes out;
+  TraceHeader header;
+  std::size_t blocks = 0;   ///< in the trace
+  std::size_t written = 0;  ///< blocks written so far
+  bool begun = false;
+};
+
+TraceWriter::TraceWriter(Sink sink, TraceCompression compression)
+    : state_(std::make_unique<State>(std::move(sink), compression)) {}
+TraceWriter::TraceWriter(TraceWriter&&) noexcept = default;
+TraceWriter& TraceWriter::operator=(TraceWriter&&) noexcept = default;
+TraceWriter::~TraceWriter() = default;
+
+void TraceWriter::begin(const Trace& trace) {
+  State& s = *state_;
+  MCSWARM_ASSERT(!s.begun, "a trace writer writes one trace");
+  MCSWARM_ASSERT(trace.header.block_length.count() >= 1 && trace.header.end_tick >= Tick(0),
+                 "a trace needs a block length of at least one tick and an end tick >= 0");
+  s.begun = true;
+  s.header = trace.header;
+  s.blocks = trace_block_count(trace.header);
+  const std::uint32_t version = kTraceFormatVersion;
+  const std::uint32_t sections = count32(2 + kBlockSections.size() * s.blocks);
+  s.out.append(kTraceMagic);
+  s.out.append(le_bytes(version));
+  s.out.append(le_bytes(sections));
+  s.write_section(kHeadTag, [&](SectionWriter& w) { head_section(trace, w); });
+  s.write_section(kArenaTag, [&](SectionWriter& w) { arena_section(trace, w); });
+  s.hand_over();
 }
+
+void TraceWriter::write_block(const Trace& block) {
+  State& s = *state_;
+  MCSWARM_ASSERT(s.begun && s.written < s.blocks, "trace blocks are written after begin(), as many as the header says");
+  MCSWARM_ASSERT(block.header == s.header, "a trace block has the header of its trace");
+  MCSWARM_ASSERT(block.initial_criticality.size() == block.robot_count() &&
+                     block.criticality_changes.size() == block.robot_count() &&
+                     block.map_changes.size() == block.robot_count() && block.target_changes.size() == block.robot_count(),
+                 "a trace needs one event list per robot");
+  const TraceBlockRange range = trace_block_range(s.header, s.written);
+  s.write_section(kBlockTag, [&](SectionWriter& w) { block_section(range, w); });
+  s.write_section(kPoseTag, [&](SectionWriter& w) { pose_section(block, range, w); });
+  s.write_section(kSlotTag, [&](SectionWriter& w) { slot_section(block, range, w); });
+  s.write_section(kCriticalityTag, [&](SectionWriter& w) { criticality_section(block, range, w); });
+  s.write_section(kMapsTag, [&](SectionWriter& w) { maps_section(block, range, w); });
+  s.write_section(kGoalTag, [&](SectionWriter& w) { goal_section(block, range, w); });
+  s.write_section(kMetricsTag, [&](SectionWriter& w) { metrics_section(block, range, w); });
+  s.hand_over();
+  ++s.written;
+}
+
+bool TraceWriter::complete() const { return state_->begun && state_->written == state_->blocks; }
+
+std::size_t trace_block_count(const TraceHeader& header) {
+  MCSWARM_ASSERT(header.block_length.count() >= 1, "a trace's block length is at least one tick");
+  const std::int64_t length = header.block_length.count();
+  return static_cast<std::size_t>(std::max<std::int64_t>(1, (header.end_tick.count() + length - 1) / length));
+}
+
+TraceBlockRange trace_block_range(const TraceHeader& header, std::size_t block) {
+  MCSWARM_ASSERT(block < trace_block_count(header), "a block past the trace's end");
+  const Ticks first = header.block_length * static_cast<std::int64_t>(block);
+  return {Tick(first.count()), std::min(Tick((first + header.block_length).count()), header.end_tick)};
+}
+
+Trace trace_block(const Trace& whole, const TraceBlockRange& range) {
+  Trace block;
+  block.header = whole.header;
+  block.arena = whole.arena;
+  block.robot_radius = whole.robot_radius;
+  block.grid = whole.grid;
+  block.buffer_names = whole.buffer_names;
+  const std::size_t robots = whole.robot_count();
+  for (std::size_t f = 0; f < whole.pose_ticks.size(); ++f) {
+    if (!holds(range, whole.pose_ticks[f])) continue;
+    block.pose_ticks.push_back(whole.pose_ticks[f]);
+    block.poses.insert(block.poses.end(), whole.poses.begin() + static_cast<std::ptrdiff_t>(f * robots),
+                       whole.poses.begin() + static_cast<std::ptrdiff_t>((f + 1) * robots));
+  }
+  const std::size_t mask_bytes = whole.receiver_mask_bytes();
+  for (std::size_t i = 0; i < whole.transmissions.size(); ++i) {
+    if (!holds(range, whole.transmissions[i].tick)) continue;
+    block.transmissions.push_back(whole.transmissions[i]);
+    block.receiver_bits.insert(block.receiver_bits.end(), whole.receiver_bits.begin() + static_cast<std::ptrdiff_t>(i * mask_bytes),
+                               whole.receiver_bits.begin() + static_cast<std::ptrdiff_t>((i + 1) * mask_bytes));
+  }
+  const auto in_block = [&](const auto& events) {
+    std::remove_cvref_t<decltype(events)> out;
+    for (const auto& event : events)
+      if (holds(range, event.tick)) out.push_back(event);
+    return out;
+  };
+  for (std::size_t r = 0; r < robots; ++r) {
+    Criticality level = whole.initial_criticality[r];
+    for (const CriticalityChange& change : whole.criticality_changes[r])
+      if (change.tick <= range.first && range.first > Tick(0)) level = change.level;
+    block.initial_criticality.push_back(level);
+    block.criticality_changes.push_back(in_block(whole.criticality_changes[r]));
+    block.map_changes.push_back(in_block(whole.map_changes[r]));
+    block.target_changes.push_back(in_block(whole.target_changes[r]));
+  }
+  // Sample k (0-based) is the one of second k + 1, taken at tick 100 (k + 1).
+  const std::size_t first_sample = static_cast<std::size_t>(range.first.count() / kTicksPerSecond);
+  const std::size_t samples = samples_in(range);
+  for (const TraceMetricColumn& column : whole.metrics) {
+    TraceMetricColumn& part = block.metrics.emplace_back(TraceMetricColumn{column.name, {}});
+    std::visit(
+        [&](const auto& values) {
+          MCSWARM_ASSERT(values.size() >= first_sample + samples, "a trace's metrics have a sample every whole second");
+          part.values = std::remove_cvref_t<decltype(values)>(values.begin() + static_cast<std::ptrdiff_t>(first_sample),
+                                                              values.begin() + static_cast<std::ptrdiff_t>(first_sample + samples));
+        },
+        column.values);
+  }
+  return block;
+}
+
+namespace {
 
 // ---- Reading ----------------------------------------------------------------------------------
 
@@ -603,6 +735,10 @@ void read_head(ByteReader& r, Trace& trace) {
   const std::uint64_t end = r.u64("end tick");
   if (end > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max())) r.corrupt("end tick {} is out of range", end);
   trace.header.end_tick = Tick(static_cast<std::int64_t>(end));
+  const std::uint64_t block_length = r.u64("block length");
+  if (block_length == 0 || block_length > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
+    r.corrupt("block length {} is out of range (1..2^31 - 1 ticks)", block_length);
+  trace.header.block_length = Ticks(static_cast<std::int64_t>(block_length));
 }
 
 void read_arena(ByteReader& r, Trace& trace) {
@@ -641,33 +777,37 @@ void read_arena(ByteReader& r, Trace& trace) {
   }
 }
 
-/// Reads the tick of the next event of a per-robot list, which must not pass the trace's end.
+/// Reads the ticks of a list of events of one block: differences from the block's start, never
+/// decreasing, inside the block.
 class TickReader {
  public:
-  TickReader(ByteReader& r, Tick end) : r_(r), end_(end.count()) {}
+  TickReader(ByteReader& r, const TraceBlockRange& range)
+      : r_(r), lowest_(range.first == Tick(0) ? 0 : range.first.count() + 1), end_(range.last.count()), tick_(range.first.count()) {}
   Tick next(std::string_view what) {
     const std::uint64_t delta = r_.varint(what);
-    if (delta > static_cast<std::uint64_t>(end_ - tick_)) r_.corrupt("{} goes past the end tick {}", what, end_);
+    if (delta > static_cast<std::uint64_t>(end_ - tick_)) r_.corrupt("{} goes past the block's end tick {}", what, end_);
     tick_ += static_cast<std::int64_t>(delta);
+    if (tick_ < lowest_) r_.corrupt("{} {} is not after the block's start tick {}", what, tick_, lowest_ - 1);
     return Tick(tick_);
   }
 
  private:
   ByteReader& r_;
+  std::int64_t lowest_;
   std::int64_t end_;
-  std::int64_t tick_ = 0;
+  std::int64_t tick_;
 };
 
-void read_poses(ByteReader& r, Trace& trace) {
+void read_poses(ByteReader& r, Trace& trace, const TraceBlockRange& range) {
   const std::size_t robots = trace.robot_count();
   if (r.u32("robot count") != robots) r.corrupt("its robot count differs from the arena's ({})", robots);
   const std::size_t frames = r.count(r.u32("frame count"), 1 + 8 * kPoseComponents * robots, "frame count");
-  TickReader ticks(r, trace.header.end_tick);
-  trace.pose_ticks.reserve(frames);
+  TickReader ticks(r, range);
+  const std::size_t first_frame = trace.pose_ticks.size();
   for (std::size_t f = 0; f < frames; ++f) trace.pose_ticks.push_back(ticks.next("frame tick"));
   const std::size_t values = kPoseComponents * robots * frames;
   const std::string_view planes = r.take(8 * values, "pose planes");
-  trace.poses.assign(frames * robots, Pose{});
+  trace.poses.resize((first_frame + frames) * robots);
   std::size_t index = 0;
   for (std::size_t robot = 0; robot < robots; ++robot) {
     for (std::size_t c = 0; c < kPoseComponents; ++c) {
@@ -677,7 +817,7 @@ void read_poses(ByteReader& r, Trace& trace) {
         for (std::size_t b = 0; b < 8; ++b)
           delta |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(planes[b * values + index])) << (8 * b);
         bits ^= delta;
-        Pose& pose = trace.poses[f * robots + robot];
+        Pose& pose = trace.poses[(first_frame + f) * robots + robot];
         const double value = std::bit_cast<double>(bits);
         if (c == 0) pose.position.x = value;
         else if (c == 1) pose.position.y = value;
@@ -687,35 +827,44 @@ void read_poses(ByteReader& r, Trace& trace) {
   }
 }
 
-void read_slots(ByteReader& r, Trace& trace) {
+/// Whether this is the first block (whose sections set what later blocks must repeat).
+bool first_block(const TraceBlockRange& range) { return range.first == Tick(0); }
+
+void read_slots(ByteReader& r, Trace& trace, const TraceBlockRange& range) {
   const std::size_t buffers = r.count(r.u32("buffer count"), 4, "buffer count");
-  for (std::size_t i = 0; i < buffers; ++i) trace.buffer_names.push_back(r.string("buffer name"));
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < buffers; ++i) names.push_back(r.string("buffer name"));
+  if (first_block(range)) trace.buffer_names = std::move(names);
+  else if (names != trace.buffer_names) r.corrupt("its buffer names differ from those of the first block");
   const std::uint64_t ticks = r.u64("tick count");
-  if (ticks != static_cast<std::uint64_t>(trace.header.end_tick.count()))
-    r.corrupt("it covers {} ticks, but the trace ends at tick {}", ticks, trace.header.end_tick.count());
+  if (ticks != static_cast<std::uint64_t>((range.last - range.first).count()))
+    r.corrupt("it covers {} ticks, but its block has {} (ticks {}..{})", ticks, (range.last - range.first).count(),
+              range.first.count() + 1, range.last.count());
   (void)r.count(ticks, 1, "tick count");
   const std::size_t mask_bytes = trace.receiver_mask_bytes();
   const std::size_t robots = trace.robot_count();
-  for (std::int64_t t = 1; t <= static_cast<std::int64_t>(ticks); ++t) {
+  const std::size_t first_new = trace.transmissions.size();
+  for (Tick t = range.first + Ticks(1); t <= range.last; ++t) {
     const std::size_t frames = r.count(r.varint("frames in a tick"), 2 + mask_bytes, "frames in tick");
-    if (frames > robots) r.corrupt("tick {} has {} frames, more than the {} robots", t, frames, robots);
-    for (std::size_t i = 0; i < frames; ++i) trace.transmissions.push_back({Tick(t), NodeId{}, Transmission::kNoop});
+    if (frames > robots) r.corrupt("tick {} has {} frames, more than the {} robots", t.count(), frames, robots);
+    for (std::size_t i = 0; i < frames; ++i) trace.transmissions.push_back({t, NodeId{}, Transmission::kNoop});
   }
-  (void)r.count(trace.transmissions.size(), 2 + mask_bytes, "transmission count");
-  for (Transmission& transmission : trace.transmissions) {
+  const auto added = std::span(trace.transmissions).subspan(first_new);
+  (void)r.count(added.size(), 2 + mask_bytes, "transmission count");
+  for (Transmission& transmission : added) {
     const std::uint64_t sender = r.varint("sender");
     if (sender >= robots)
       r.corrupt("tick {}: sender {} is not a robot (0..{})", transmission.tick.count(), sender, robots - 1);
     transmission.sender = NodeId(static_cast<NodeId::rep_type>(sender));
   }
-  for (Transmission& transmission : trace.transmissions) {
+  for (Transmission& transmission : added) {
     transmission.kind = r.u8("frame kind");
     if (transmission.kind > buffers)
       r.corrupt("tick {}: frame kind {} names no buffer (0..{})", transmission.tick.count(), transmission.kind, buffers);
   }
-  const std::string_view masks = r.take(trace.transmissions.size() * mask_bytes, "receivers");
-  trace.receiver_bits.assign(masks.begin(), masks.end());
-  for (std::size_t i = 0; i < trace.transmissions.size(); ++i) {
+  const std::string_view masks = r.take(added.size() * mask_bytes, "receivers");
+  trace.receiver_bits.insert(trace.receiver_bits.end(), masks.begin(), masks.end());
+  for (std::size_t i = first_new; i < trace.transmissions.size(); ++i) {
     const Transmission& transmission = trace.transmissions[i];
     if (robots % 8 != 0 && (trace.receiver_bits[(i + 1) * mask_bytes - 1] >> (robots % 8)) != 0)
       r.corrupt("tick {}: a receiver bit beyond the last robot is set", transmission.tick.count());
@@ -736,12 +885,27 @@ std::uint32_t read_u32_varint(ByteReader& r, std::string_view what) {
   return static_cast<std::uint32_t>(v);
 }
 
-void read_criticality(ByteReader& r, Trace& trace) {
+/// The per-robot event lists of a trace, made on the first block.
+void make_event_lists(Trace& trace) {
+  if (trace.criticality_changes.size() == trace.robot_count()) return;
+  trace.criticality_changes.resize(trace.robot_count());
+  trace.map_changes.resize(trace.robot_count());
+  trace.target_changes.resize(trace.robot_count());
+}
+
+void read_criticality(ByteReader& r, Trace& trace, const TraceBlockRange& range) {
+  make_event_lists(trace);
   for (std::size_t robot = 0; robot < trace.robot_count(); ++robot) {
-    trace.initial_criticality.push_back(read_level(r, "initial level"));
-    auto& changes = trace.criticality_changes.emplace_back();
+    const Criticality start = read_level(r, "level at the block's start");
+    auto& changes = trace.criticality_changes[robot];
+    if (first_block(range)) {
+      trace.initial_criticality.push_back(start);
+    } else if (const Criticality reached = changes.empty() ? trace.initial_criticality[robot] : changes.back().level;
+               start != reached) {
+      r.corrupt("robot {} starts the block at {}, but its changes so far left it at {}", robot, to_string(start), to_string(reached));
+    }
     const std::size_t count = r.count(r.varint("change count"), 4, "change count");
-    TickReader ticks(r, trace.header.end_tick);
+    TickReader ticks(r, range);
     for (std::size_t i = 0; i < count; ++i) {
       CriticalityChange change;
       change.tick = ticks.next("change tick");
@@ -760,17 +924,19 @@ CellIndex read_cell(ByteReader& r, const TraceGrid& grid, std::uint64_t linear) 
           static_cast<int>(linear % static_cast<std::uint64_t>(grid.size))};
 }
 
-void read_maps(ByteReader& r, Trace& trace) {
+void read_maps(ByteReader& r, Trace& trace, const TraceBlockRange& range) {
   const std::uint32_t size = r.u32("grid size");
   if (size == 0 || size > 4096) r.corrupt("grid size {} is out of range (1..4096)", size);
-  trace.grid.size = static_cast<int>(size);
-  trace.grid.cell_size = r.f64("cell size");
-  trace.grid.offset = r.i32("grid offset");
+  TraceGrid grid;
+  grid.size = static_cast<int>(size);
+  grid.cell_size = r.f64("cell size");
+  grid.offset = r.i32("grid offset");
+  if (first_block(range)) trace.grid = grid;
+  else if (!(grid == trace.grid)) r.corrupt("its grid differs from that of the first block");
   for (std::size_t robot = 0; robot < trace.robot_count(); ++robot) {
-    auto& changes = trace.map_changes.emplace_back();
+    auto& changes = trace.map_changes[robot];
     const std::size_t count = r.count(r.varint("change count"), 2, "change count");
-    changes.reserve(count);
-    TickReader ticks(r, trace.header.end_tick);
+    TickReader ticks(r, range);
     for (std::size_t i = 0; i < count; ++i) {
       const Tick tick = ticks.next("change tick");
       const std::uint64_t code = r.varint("cell and status");
@@ -779,12 +945,11 @@ void read_maps(ByteReader& r, Trace& trace) {
   }
 }
 
-void read_goals(ByteReader& r, Trace& trace) {
+void read_goals(ByteReader& r, Trace& trace, const TraceBlockRange& range) {
   for (std::size_t robot = 0; robot < trace.robot_count(); ++robot) {
-    auto& changes = trace.target_changes.emplace_back();
+    auto& changes = trace.target_changes[robot];
     const std::size_t count = r.count(r.varint("target count"), 2, "target count");
-    changes.reserve(count);
-    TickReader ticks(r, trace.header.end_tick);
+    TickReader ticks(r, range);
     for (std::size_t i = 0; i < count; ++i) {
       const Tick tick = ticks.next("target tick");
       changes.push_back({tick, read_cell(r, trace.grid, r.varint("target cell"))});
@@ -792,9 +957,9 @@ void read_goals(ByteReader& r, Trace& trace) {
   }
 }
 
-void read_metrics(ByteReader& r, Trace& trace) {
+void read_metrics(ByteReader& r, Trace& trace, const TraceBlockRange& range) {
   const std::size_t columns = r.count(r.u32("column count"), 5, "column count");
-  std::vector<std::uint8_t> types;
+  std::vector<TraceMetricColumn> read;
   for (std::size_t i = 0; i < columns; ++i) {
     TraceMetricColumn column;
     column.name = r.string("column name");
@@ -802,13 +967,22 @@ void read_metrics(ByteReader& r, Trace& trace) {
     if (type == kFloat64Column) column.values = std::vector<double>{};
     else if (type == kUint64Column) column.values = std::vector<std::uint64_t>{};
     else r.corrupt("column '{}' has unknown type {}", column.name, type);
-    trace.metrics.push_back(std::move(column));
+    read.push_back(std::move(column));
+  }
+  if (first_block(range)) {
+    trace.metrics = std::move(read);
+  } else if (!std::equal(read.begin(), read.end(), trace.metrics.begin(), trace.metrics.end(), [](const auto& a, const auto& b) {
+               return a.name == b.name && a.values.index() == b.values.index();
+             })) {
+    r.corrupt("its columns differ from those of the first block");
   }
   const std::size_t rows = r.count(r.u32("row count"), 8 * std::max<std::size_t>(columns, 1), "row count");
+  if (columns > 0 && rows != samples_in(range))
+    r.corrupt("it has {} rows, but its ticks {}..{} hold {} whole seconds", rows, range.first.count(), range.last.count(),
+              samples_in(range));
   for (TraceMetricColumn& column : trace.metrics) {
     std::visit(
         [&](auto& values) {
-          values.reserve(rows);
           for (std::size_t i = 0; i < rows; ++i) {
             if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<double>>) values.push_back(r.f64("metric"));
             else values.push_back(r.u64("metric"));
@@ -818,15 +992,23 @@ void read_metrics(ByteReader& r, Trace& trace) {
   }
 }
 
-void read_section(const Tag& tag, ByteReader& r, Trace& trace) {
-  if (tag == kHeadTag) read_head(r, trace);
-  else if (tag == kArenaTag) read_arena(r, trace);
-  else if (tag == kPoseTag) read_poses(r, trace);
-  else if (tag == kSlotTag) read_slots(r, trace);
-  else if (tag == kCriticalityTag) read_criticality(r, trace);
-  else if (tag == kMapsTag) read_maps(r, trace);
-  else if (tag == kGoalTag) read_goals(r, trace);
-  else read_metrics(r, trace);
+void read_block(ByteReader& r, const TraceBlockRange& expected) {
+  const std::uint64_t first = r.u64("start tick");
+  const std::uint64_t last = r.u64("end tick");
+  if (first != static_cast<std::uint64_t>(expected.first.count()) || last != static_cast<std::uint64_t>(expected.last.count()))
+    r.corrupt("it covers ticks {}..{}, but by the header this block covers {}..{}", first, last, expected.first.count(),
+              expected.last.count());
+}
+
+/// Reads one section of a block into the trace.
+void read_block_section(const Tag& tag, ByteReader& r, Trace& trace, const TraceBlockRange& range) {
+  if (tag == kBlockTag) read_block(r, range);
+  else if (tag == kPoseTag) read_poses(r, trace, range);
+  else if (tag == kSlotTag) read_slots(r, trace, range);
+  else if (tag == kCriticalityTag) read_criticality(r, trace, range);
+  else if (tag == kMapsTag) read_maps(r, trace, range);
+  else if (tag == kGoalTag) read_goals(r, trace, range);
+  else read_metrics(r, trace, range);
   r.expect_end();
 }
 
@@ -850,67 +1032,121 @@ std::string printable_tag(std::string_view tag) {
 
 std::string encode_trace(const Trace& trace, TraceCompression compression) {
   std::string out;
-  write_trace(trace, compression, [&out](std::string_view bytes) { out.append(bytes); });
+  TraceWriter writer([&out](std::string_view bytes) { out.append(bytes); }, compression);
+  writer.begin(trace);
+  for (std::size_t b = 0; b < trace_block_count(trace.header); ++b)
+    writer.write_block(trace_block(trace, trace_block_range(trace.header, b)));
   return out;
 }
 
-Trace decode_trace(std::string_view bytes, std::string_view name) {
-  if (bytes.size() < kTraceMagic.size() || bytes.substr(0, kTraceMagic.size()) != kTraceMagic)
-    fail("'{}' is not an mcswarm trace (it does not start with the trace magic bytes)", name);
-  if (bytes.size() < kPreambleSize) fail("trace '{}' is truncated: it ends inside its 16-byte preamble", name);
-  const std::uint32_t version = le32(bytes, 8);
-  if (version != kTraceFormatVersion) {
-    fail("trace '{}' has format version {}, which this mcswarm ({}) cannot read: it reads version {} only; {}", name,
-         version, program_version(), kTraceFormatVersion,
-         version < kTraceFormatVersion ? "re-create the trace with this mcswarm (mcswarm run --trace, or mcswarm trace --db)"
-                                       : "read it with the newer mcswarm that wrote it");
-  }
-  const std::uint32_t section_count = le32(bytes, 12);
-  Trace trace;
-  std::array<bool, kSectionOrder.size()> seen{};
-  std::size_t offset = kPreambleSize;
-  for (std::uint32_t s = 0; s < section_count; ++s) {
-    if (bytes.size() - offset < kSectionHeaderSize)
-      fail("trace '{}' is truncated: section {} of {} should start at byte {}, but the file ends at byte {}", name, s + 1,
-           section_count, offset, bytes.size());
-    const std::string tag = printable_tag(bytes.substr(offset, 4));
-    const std::uint32_t flags = le32(bytes, offset + 4);
-    const std::uint64_t stored_size = le64(bytes, offset + 8);
-    const std::uint64_t raw_size = le64(bytes, offset + 16);
-    offset += kSectionHeaderSize;
-    if (stored_size > bytes.size() - offset)
-      fail("trace '{}' is truncated: section {} ({}) has {} bytes at byte {}, but the file ends at byte {}", name, s + 1,
-           tag, stored_size, offset, bytes.size());
-    const std::string_view stored = bytes.substr(offset, static_cast<std::size_t>(stored_size));
-    offset += static_cast<std::size_t>(stored_size);
-    const auto known = std::find_if(kSectionOrder.begin(), kSectionOrder.end(),
-                                    [&](const Tag& t) { return tag_text(t) == std::string_view(tag); });
-    if (known == kSectionOrder.end()) continue;  // a section of a later addition: readers skip it
-    const auto index = static_cast<std::size_t>(known - kSectionOrder.begin());
-    if (flags != 0) fail("trace '{}': section {} has flags {:#x}, but version 1 defines none", name, tag, flags);
-    if (seen[index]) fail("trace '{}': section {} appears twice", name, tag);
-    // Sections depend on the ones before them (the header's end tick, the arena's robot count).
-    for (std::size_t earlier = 0; earlier < index; ++earlier) {
-      if (!seen[earlier])
-        fail("trace '{}': section {} comes before section {}, which it needs", name, tag, tag_text(kSectionOrder[earlier]));
-    }
-    seen[index] = true;
-    const std::string raw = gunzip(stored, raw_size, name, tag);
-    ByteReader reader(raw, name, tag);
-    read_section(*known, reader, trace);
-  }
-  if (offset != bytes.size())
-    fail("trace '{}' is corrupt: {} bytes after its last section (byte {})", name, bytes.size() - offset, offset);
-  for (std::size_t i = 0; i < seen.size(); ++i) {
-    if (!seen[i]) fail("trace '{}' is incomplete: it has no {} section", name, tag_text(kSectionOrder[i]));
-  }
-  return trace;
-}
+namespace {
 
-void write_trace_file(const std::filesystem::path& path, const Trace& trace) {
-  OutputFile out(path, "trace file");
-  write_trace(trace, TraceCompression::kFastest, [&out](std::string_view bytes) { out.write(bytes); });
-  out.commit();
+/// Walks a file's sections one by one, checking each header against the bytes left and skipping
+/// sections of tags this version does not know.
+class SectionReader {
+ public:
+  SectionReader(std::string_view bytes, std::string_view name) : bytes_(bytes), name_(name) {
+    if (bytes.size() < kTraceMagic.size() || bytes.substr(0, kTraceMagic.size()) != kTraceMagic)
+      fail("'{}' is not an mcswarm trace (it does not start with the trace magic bytes)", name);
+    if (bytes.size() < kPreambleSize) fail("trace '{}' is truncated: it ends inside its 16-byte preamble", name);
+    const std::uint32_t version = le32(bytes, 8);
+    if (version != kTraceFormatVersion) {
+      fail("trace '{}' has format version {}, which this mcswarm ({}) cannot read: it reads version {} only; {}", name,
+           version, program_version(), kTraceFormatVersion,
+           version < kTraceFormatVersion ? "re-create the trace with this mcswarm (mcswarm run --trace, or mcswarm trace --db)"
+                                         : "read it with the newer mcswarm that wrote it");
+    }
+    count_ = le32(bytes, 12);
+  }
+
+  /// The next known section, which must have tag `expected` (`where` says what it is for, e.g.
+  /// "block 3 of 120"); reads it into `trace` with `read`.
+  template <class Read>
+  void expect(const Tag& expected, std::string_view where, Read&& read) {
+    while (true) {
+      if (index_ == count_)
+        fail("trace '{}' is incomplete: it ends after {} sections, without section {} ({})", name_, count_,
+             tag_text(expected), where);
+      const Section section = next();
+      if (!is_known(section.tag)) continue;  // a section of a later addition: readers skip it
+      if (section.tag != tag_text(expected))
+        fail("trace '{}': section {} is {}, but {} ({}) should come here", name_, index_, section.tag, tag_text(expected), where);
+      if (section.flags != 0)
+        fail("trace '{}': section {} has flags {:#x}, but version 2 defines none", name_, section.tag, section.flags);
+      const std::string raw = gunzip(section.stored, section.raw_size, name_, section.tag);
+      ByteReader reader(raw, name_, section.tag);
+      read(reader);
+      reader.expect_end();
+      return;
+    }
+  }
+
+  /// After the last block: nothing but sections of unknown tags may follow.
+  void expect_end() {
+    while (index_ < count_) {
+      const Section section = next();
+      if (is_known(section.tag))
+        fail("trace '{}': section {} ({}) comes after the last block the header announces", name_, index_, section.tag);
+    }
+    if (offset_ != bytes_.size())
+      fail("trace '{}' is corrupt: {} bytes after its last section (byte {})", name_, bytes_.size() - offset_, offset_);
+  }
+
+ private:
+  struct Section {
+    std::string tag;
+    std::uint32_t flags = 0;
+    std::uint64_t raw_size = 0;
+    std::string_view stored;
+  };
+
+  static bool is_known(std::string_view tag) {
+    const auto known = [&](const Tag& t) { return tag_text(t) == tag; };
+    return known(kHeadTag) || known(kArenaTag) || std::any_of(kBlockSections.begin(), kBlockSections.end(), known);
+  }
+
+  Section next() {
+    ++index_;
+    if (bytes_.size() - offset_ < kSectionHeaderSize)
+      fail("trace '{}' is truncated: section {} of {} should start at byte {}, but the file ends at byte {}", name_, index_,
+           count_, offset_, bytes_.size());
+    Section section;
+    section.tag = printable_tag(bytes_.substr(offset_, 4));
+    section.flags = le32(bytes_, offset_ + 4);
+    const std::uint64_t stored_size = le64(bytes_, offset_ + 8);
+    section.raw_size = le64(bytes_, offset_ + 16);
+    offset_ += kSectionHeaderSize;
+    if (stored_size > bytes_.size() - offset_)
+      fail("trace '{}' is truncated: section {} ({}) has {} bytes at byte {}, but the file ends at byte {}", name_, index_,
+           section.tag, stored_size, offset_, bytes_.size());
+    section.stored = bytes_.substr(offset_, static_cast<std::size_t>(stored_size));
+    offset_ += static_cast<std::size_t>(stored_size);
+    return section;
+  }
+
+  std::string_view bytes_;
+  std::string_view name_;
+  std::uint32_t count_ = 0;
+  std::uint32_t index_ = 0;  ///< sections read so far
+  std::size_t offset_ = kPreambleSize;
+};
+
+}  // namespace
+
+Trace decode_trace(std::string_view bytes, std::string_view name) {
+  SectionReader sections(bytes, name);
+  Trace trace;
+  sections.expect(kHeadTag, "the header", [&](ByteReader& r) { read_head(r, trace); });
+  sections.expect(kArenaTag, "the arena", [&](ByteReader& r) { read_arena(r, trace); });
+  const std::size_t blocks = trace_block_count(trace.header);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const TraceBlockRange range = trace_block_range(trace.header, b);
+    const std::string where = fmt::format("block {} of {}, ticks {}..{}", b + 1, blocks, range.first.count(), range.last.count());
+    for (const Tag& tag : kBlockSections)
+      sections.expect(tag, where, [&](ByteReader& r) { read_block_section(tag, r, trace, range); });
+  }
+  sections.expect_end();
+  return trace;
 }
 
 Trace read_trace_file(const std::filesystem::path& path) {

@@ -1,4 +1,4 @@
-// The trace recorder: an observer of a running simulation that fills a Trace.
+// The trace recorder: an observer of a running simulation that writes its trace as it goes.
 //
 // Call `observe` once with the initial state (t = 0) and then after every `step(spec, state)`:
 // after a step the state holds that tick's data (poses, frames offered and received, the MACs,
@@ -6,6 +6,10 @@
 // keeps, per tick, every transmission and who received it, every criticality change, map change
 // and target change, and every new per-second sample; poses only every `pose_interval` ticks and at
 // the run's last tick, which keeps a 1200 s trace of 10 robots near 3 MB (docs/trace-format.md).
+// It holds one block of ticks at a time (TraceSettings::block_length) and hands each finished
+// block to a TraceWriter, which passes the file's bytes to the sink: the trace is never held whole,
+// and the memory of one block is reused for the next (fresh memory is what recording costs most).
+// After the observation of the run's last tick (the spec's duration) every byte has been written.
 //
 // Everything it reads of a robot's controller (the explorer's goal cell and map) and of the MAC's
 // protocol-specific counters goes through two small functions at the top of trace_recorder.cpp,
@@ -13,15 +17,18 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "mcswarm/sim/simulation.hpp"
 #include "mcswarm/trace/trace.hpp"
+#include "mcswarm/trace/trace_format.hpp"
 
 namespace mcswarm {
 
 struct TraceSettings {
-  Ticks pose_interval{10};  ///< poses every this many ticks (10: ten per simulated second)
+  Ticks pose_interval{10};    ///< poses every this many ticks (10: ten per simulated second)
+  Ticks block_length{1000};   ///< the file's blocks (docs/trace-format.md): 10 simulated seconds each
 
   /// Throws Error naming the setting if it is out of range.
   void validate() const;
@@ -29,28 +36,43 @@ struct TraceSettings {
 
 class TraceRecorder {
  public:
-  /// A recorder for runs of `spec`; `header` gives what the simulation does not know (program
-  /// version, config text, labels); its end tick is kept up to date by `observe`.
-  TraceRecorder(const SimulationSpec& spec, TraceHeader header, const TraceSettings& settings = {});
+  /// A recorder for runs of `spec` that writes the trace's bytes to `sink` as it goes; `header`
+  /// gives what the simulation does not know (program version, config text, labels); its seed, end
+  /// tick (the spec's duration) and block length are the recorder's.
+  TraceRecorder(const SimulationSpec& spec, TraceHeader header, TraceWriter::Sink sink, const TraceSettings& settings = {});
 
-  /// Records the state at tick state.now: the initial state first, then after every step, in order.
+  /// Records the state at tick state.now: the initial state first, then after every step, in order,
+  /// up to the spec's duration.
   void observe(const SimulationSpec& spec, const SimulationState& state);
 
-  /// The trace recorded so far.
-  [[nodiscard]] const Trace& trace() const { return trace_; }
+  /// Whether the run's last tick has been observed, i.e. the whole trace written.
+  [[nodiscard]] bool complete() const { return writer_.complete(); }
 
  private:
+  /// What the recorder remembers of a robot from tick to tick.
+  struct RobotMemory {
+    Criticality level = Criticality::kLo;
+    std::uint32_t busy_before = 0;             ///< the MAC's busy count after the previous own slot
+    std::uint32_t failed_before = 0;           ///< its failed count then
+    std::uint64_t switches_to_hi_before = 0;   ///< its LO -> HI switches so far
+    std::optional<CellIndex> target;           ///< the last target recorded
+  };
+
   void record_poses(const SimulationState& state);
   void record_transmissions(const SimulationState& state);
   void record_robot(const SimulationState& state, std::size_t robot);
   void record_metrics(const SimulationState& state);
+  /// Hands the block to the writer and starts the next one with the same memory.
+  void finish_block();
 
   TraceSettings settings_;
   Ticks duration_;
-  Trace trace_;
-  std::vector<std::uint32_t> busy_before_;    ///< per robot: the MAC's busy count after the previous tick
-  std::vector<std::uint32_t> failed_before_;  ///< per robot: its failed count after the previous tick
-  std::vector<std::uint64_t> switches_to_hi_before_;  ///< per robot: its LO -> HI switches so far
+  TraceWriter writer_;
+  Trace block_;  ///< the data of the block being recorded
+  Tick block_end_;  ///< the last tick of the block being recorded
+  Tick observed_;   ///< the last tick observed
+  std::size_t blocks_written_ = 0;
+  std::vector<RobotMemory> robots_;
   std::size_t samples_recorded_ = 0;
   bool started_ = false;
 };
