@@ -21,6 +21,7 @@ struct CommandOptions {
   ConfigOptions config;
   std::string out_csv;
   std::string trace;
+  std::optional<double> trace_block_s;
   std::optional<double> snapshot_s;
   std::string snapshot_svg;
   std::string snapshot_csv;
@@ -81,6 +82,14 @@ void check_options(const CommandOptions& options, const ExperimentConfig& config
     if (!(std::isfinite(t) && t >= 0.0)) fail("--snapshot {}: expected a time in seconds >= 0", t);
     if (t > end) fail("--snapshot {} is after the end of the run ({} s)", t, end);
   }
+  if (options.trace_block_s) {
+    const double s = *options.trace_block_s;
+    if (options.trace.empty()) fail("--trace-block needs --trace FILE");
+    const double ticks = s * kTicksPerSecond;
+    if (!(std::isfinite(s) && s > 0.0 && ticks <= std::numeric_limits<std::int32_t>::max() &&
+          std::fabs(ticks - std::round(ticks)) < 1e-6 * std::max(1.0, ticks)))
+      fail("--trace-block {}: expected seconds > 0 in whole ticks of 0.01 s, e.g. 60", s);
+  }
   if (!options.out_csv.empty()) prepare_output_file(options.out_csv, "--out file");
   if (!options.snapshot_svg.empty()) prepare_output_file(options.snapshot_svg, "--svg file");
   if (!options.snapshot_csv.empty()) prepare_output_file(options.snapshot_csv, "--map-csv file");
@@ -98,7 +107,11 @@ void run_command(const CommandOptions& options) {
       if (simulation.now() == tick) take_snapshot(options, simulation);
     };
   }
-  if (!options.trace.empty()) run.trace = TraceRequest{.path = options.trace, .config_text = effective_config_text(source, {}), .settings = {}};
+  if (!options.trace.empty()) {
+    TraceSettings settings;
+    if (options.trace_block_s) settings.block_length = Ticks(std::llround(*options.trace_block_s * kTicksPerSecond));
+    run.trace = TraceRequest{.path = options.trace, .config_text = effective_config_text(source, {}), .settings = settings};
+  }
   const Simulation simulation = run_experiment(config, run);
   if (!options.out_csv.empty()) write_series_csv(options.out_csv, simulation.series());
   if (!options.quiet) print_summary(config, simulation);
@@ -115,6 +128,10 @@ void add_run_command(CLI::App& app) {
                       "hi_fraction, messages_sent, messages_confirmed, messages_expired, false_occupied)");
   command->add_option("--trace", options->trace,
                       "Record the run into a trace file (docs/trace-format.md) to watch with `mcswarm view FILE`");
+  command->add_option("--trace-block", options->trace_block_s,
+                      "With --trace: simulated seconds per block of the trace file (default 60); shorter blocks take "
+                      "less memory while recording, longer ones load faster in the viewer")
+      ->type_name("S");
   command->add_option("--snapshot", options->snapshot_s, "Simulated time T in seconds at which to snapshot a robot's map")
       ->type_name("T");
   command->add_option("--svg", options->snapshot_svg,

@@ -80,6 +80,10 @@ const std::vector<BadInput> kBadInputs = {
     {"SnapshotNan", {"run", "--snapshot", "nan", "--svg", "{dir}/x.svg"}, 2, {"--snapshot nan: expected a time in seconds >= 0"}},
     {"SnapshotAfterTheEnd", {"run", "--snapshot", "5000", "--svg", "{dir}/x.svg"}, 2, {"--snapshot 5000 is after the end of the run (1200 s)"}},
     {"SnapshotWithoutPicture", {"run", "--snapshot", "5"}, 2, {"--snapshot T needs --svg FILE or --map-csv FILE"}},
+    {"TraceBlockWithoutTrace", {"run", "--trace-block", "10"}, 2, {"--trace-block needs --trace FILE"}},
+    {"TraceBlockZero", {"run", "--trace", "{dir}/t.trace", "--trace-block", "0"}, 2, {"--trace-block 0: expected seconds > 0 in whole ticks"}},
+    {"TraceBlockPartTick", {"run", "--trace", "{dir}/t.trace", "--trace-block", "0.005"}, 2, {"--trace-block 0.005: expected seconds > 0"}},
+    {"TraceBlockHuge", {"run", "--trace", "{dir}/t.trace", "--trace-block", "1e300"}, 2, {"--trace-block 1e+300: expected seconds > 0"}},
     // Values given with --set.
     {"SetWithoutEquals", {"run", "--set", "noequals"}, 2, {"--set noequals: expected key.path=value"}},
     {"SetNotAKeyPath", {"run", "--set", "radio link=1"}, 2, {"--set radio link=1: 'radio link' is not a key path"}},

@@ -56,7 +56,7 @@ class ReadTrace(unittest.TestCase):
         cls.trace_path = os.path.join(cls.dir.name, "run.trace")
         cls.csv_path = os.path.join(cls.dir.name, "run.csv")
         subprocess.run([CLI, "run", "--policy", "mc", "--k", "0.5", "--seed", "7", "--duration", "40", "-q",
-                        "--trace", cls.trace_path, "--out", cls.csv_path], check=True)
+                        "--trace", cls.trace_path, "--trace-block", "10", "--out", cls.csv_path], check=True)
         with open(cls.trace_path, "rb") as f:
             cls.data = f.read()
         cls.trace = read_trace.decode_trace(cls.data)

@@ -86,6 +86,12 @@ struct ControlOutput {
   OutgoingMessages messages;  ///< queued into the robot's MAC in this tick
 };
 
+/// What observers read of one robot's controller: its map and target (SwarmController::map, target).
+struct RobotView {
+  const ExplorationMap* map = nullptr;
+  std::optional<CellIndex> target;
+};
+
 /// The controller of a whole swarm: one step per tick for every robot.
 class SwarmController {
  public:
@@ -100,6 +106,12 @@ class SwarmController {
   [[nodiscard]] virtual const ExplorationMap* map(NodeId /*robot*/) const { return nullptr; }
   /// The cell robot `robot` is heading for, for controllers that have one (pictures, traces).
   [[nodiscard]] virtual std::optional<CellIndex> target(NodeId /*robot*/) const { return std::nullopt; }
+  /// map() and target() of every robot of `robots` at once, into `out` (as long as `robots`): for
+  /// observers that need them every tick (the trace recorder), one call instead of two per robot.
+  /// Controllers may override it with a faster loop that gives the same values.
+  virtual void view(std::span<const NodeId> robots, std::span<RobotView> out) const {
+    for (std::size_t i = 0; i < robots.size(); ++i) out[i] = {map(robots[i]), target(robots[i])};
+  }
 
   /// A copy with the same state, for a copy of the simulation (branching a run).
   [[nodiscard]] virtual std::unique_ptr<SwarmController> clone() const = 0;

@@ -31,4 +31,12 @@ void ExplorerSwarm::step(std::span<const Perception> perceptions, std::span<Cont
   for (std::size_t i = 0; i < explorers_.size(); ++i) explorers_[i].step(perceptions[i], outputs[i]);
 }
 
+void ExplorerSwarm::view(std::span<const NodeId> robots, std::span<RobotView> out) const {
+  MCSWARM_ASSERT(out.size() == robots.size(), "one view per robot");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const ExplorerController& explorer = explorers_.at(robots[i].index());
+    out[i] = {&explorer.map(), explorer.goal()};
+  }
+}
+
 }  // namespace mcswarm

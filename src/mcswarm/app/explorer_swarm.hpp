@@ -26,6 +26,7 @@ class ExplorerSwarm final : public SwarmController {
   void step(std::span<const Perception> perceptions, std::span<ControlOutput> outputs) override;
   [[nodiscard]] const ExplorationMap* map(NodeId robot) const override { return &explorers_.at(robot.index()).map(); }
   [[nodiscard]] std::optional<CellIndex> target(NodeId robot) const override { return explorers_.at(robot.index()).goal(); }
+  void view(std::span<const NodeId> robots, std::span<RobotView> out) const override;
   [[nodiscard]] std::unique_ptr<SwarmController> clone() const override { return std::make_unique<ExplorerSwarm>(*this); }
 
   [[nodiscard]] std::span<const ExplorerController> explorers() const { return explorers_; }

@@ -34,6 +34,11 @@
 
 namespace mcswarm {
 
+/// How many ticks a block of a trace file holds unless asked otherwise (docs/trace-format.md): 60
+/// simulated seconds, about 250 kB of a 10-robot trace, few enough sections for a viewer to load
+/// a 1200 s trace quickly.
+inline constexpr Ticks kDefaultTraceBlockLength{6000};
+
 struct TraceHeader {
   std::string program_version;  ///< mcswarm version that recorded the run
   std::uint64_t seed = 0;       ///< the run's seed (arena and every random stream)
@@ -41,7 +46,7 @@ struct TraceHeader {
   std::string policy;           ///< cohesion policy name, a label for viewers (the config is authoritative)
   double link_k = 0.0;          ///< the link model's k, a label for viewers
   Tick end_tick;                ///< the last tick the trace covers
-  Ticks block_length{1000};     ///< the file holds the trace in blocks of this many ticks (docs/trace-format.md)
+  Ticks block_length = kDefaultTraceBlockLength;  ///< the file holds the trace in blocks of this many ticks
   friend bool operator==(const TraceHeader&, const TraceHeader&) = default;
 };
 

@@ -13,17 +13,11 @@ namespace {
 
 // ---- What the recorder reads of a robot's controller and MAC, and nothing else ---------------
 
-/// The controller data a trace records: the robot's target cell and its map's changes of the tick
-/// just stepped, for controllers that have them (the explorer does; others record neither).
-struct ControllerView {
-  std::optional<CellIndex> target;
-  std::span<const CellChange> map_changes;
-};
-
-ControllerView view_controller(const SimulationState& state, std::size_t robot) {
-  const NodeId id = state.macs[robot].id();
-  const ExplorationMap* map = state.controller->map(id);
-  return {state.controller->target(id), map != nullptr ? map->changes() : std::span<const CellChange>{}};
+/// The controller data a trace records of a robot (SwarmController::view): its target cell and its
+/// map's changes of the tick just stepped, for controllers that have them (the explorer does;
+/// others record neither).
+std::span<const CellChange> map_changes(const RobotView& view) {
+  return view.map != nullptr ? view.map->changes() : std::span<const CellChange>{};
 }
 
 /// The grid of the explorer's maps (exploration_map.hpp).
@@ -79,6 +73,8 @@ TraceRecorder::TraceRecorder(const SimulationSpec& spec, TraceHeader header, Tra
   block_.target_changes.resize(robots);
   for (const MetricColumn& column : kMetricColumns) block_.metrics.push_back(empty_column(column));
   robots_.resize(robots);
+  ids_.resize(robots);
+  views_.resize(robots);
   block_end_ = trace_block_range(block_.header, 0).last;
   // The first block's size, reused by every later one.
   const auto frames = static_cast<std::size_t>(settings_.block_length.count() / settings_.pose_interval.count() + 2);
@@ -96,13 +92,15 @@ void TraceRecorder::observe(const SimulationSpec& spec, const SimulationState& s
   if (!started_) {
     MCSWARM_ASSERT(state.now == Tick(0), "a trace recorder must first see the initial state");
     started_ = true;
+    for (std::size_t r = 0; r < block_.robot_count(); ++r) ids_[r] = state.macs[r].id();
+    state.controller->view(ids_, views_);
     for (std::size_t r = 0; r < block_.robot_count(); ++r) {
       const MacProtocol& mac = state.macs[r];
       robots_[r].level = block_.initial_criticality[r] = mac.criticality();
       block_.buffer_names.resize(mac.buffer_count());
       for (std::size_t b = 0; b < mac.buffer_count(); ++b)
         block_.buffer_names[b] = std::string(mac.buffer_name(BufferId(static_cast<BufferId::rep_type>(b))));
-      if (const auto target = view_controller(state, r).target) {
+      if (const auto target = views_[r].target) {
         block_.target_changes[r].push_back({Tick(0), *target});
         robots_[r].target = target;
       }
@@ -111,6 +109,7 @@ void TraceRecorder::observe(const SimulationSpec& spec, const SimulationState& s
   } else {
     MCSWARM_ASSERT(state.now == observed_ + Ticks(1), "a trace recorder must see every tick in order");
     record_transmissions(state);
+    state.controller->view(ids_, views_);
     for (std::size_t r = 0; r < block_.robot_count(); ++r) record_robot(state, r);
     record_metrics(state);
     if (state.now.count() % settings_.pose_interval.count() == 0 || state.now.count() == duration_.count())
@@ -196,9 +195,9 @@ void TraceRecorder::record_robot(const SimulationState& state, std::size_t robot
     memory.failed_before = period.failed;
   }
 
-  const ControllerView controller = view_controller(state, robot);
+  const RobotView& controller = views_[robot];
   auto& map = block_.map_changes[robot];
-  for (const CellChange& change : controller.map_changes) map.push_back({now, change.cell, change.after});
+  for (const CellChange& change : map_changes(controller)) map.push_back({now, change.cell, change.after});
   if (controller.target && controller.target != memory.target) {
     block_.target_changes[robot].push_back({now, *controller.target});
     memory.target = controller.target;

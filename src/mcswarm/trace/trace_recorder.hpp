@@ -6,14 +6,15 @@
 // keeps, per tick, every transmission and who received it, every criticality change, map change
 // and target change, and every new per-second sample; poses only every `pose_interval` ticks and at
 // the run's last tick, which keeps a 1200 s trace of 10 robots near 3 MB (docs/trace-format.md).
-// It holds one block of ticks at a time (TraceSettings::block_length) and hands each finished
+// It holds one block of ticks at a time (TraceSettings::block_length, 60 s) and hands each finished
 // block to a TraceWriter, which passes the file's bytes to the sink: the trace is never held whole,
 // and the memory of one block is reused for the next (fresh memory is what recording costs most).
 // After the observation of the run's last tick (the spec's duration) every byte has been written.
 //
-// Everything it reads of a robot's controller (the explorer's goal cell and map) and of the MAC's
-// protocol-specific counters goes through two small functions at the top of trace_recorder.cpp,
-// so a different controller or MAC changes only those.
+// Everything it reads of a robot's controller (its target cell and map) goes through
+// SwarmController::view, one call per tick for the whole swarm, and of the MAC's protocol-specific
+// counters through one small function at the top of trace_recorder.cpp, so a different controller
+// or MAC changes nothing here.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +29,7 @@ namespace mcswarm {
 
 struct TraceSettings {
   Ticks pose_interval{10};    ///< poses every this many ticks (10: ten per simulated second)
-  Ticks block_length{1000};   ///< the file's blocks (docs/trace-format.md): 10 simulated seconds each
+  Ticks block_length = kDefaultTraceBlockLength;  ///< ticks per block of the file (docs/trace-format.md)
 
   /// Throws Error naming the setting if it is out of range.
   void validate() const;
@@ -73,6 +74,8 @@ class TraceRecorder {
   Tick observed_;   ///< the last tick observed
   std::size_t blocks_written_ = 0;
   std::vector<RobotMemory> robots_;
+  std::vector<NodeId> ids_;       ///< the robots' ids, in the state's order
+  std::vector<RobotView> views_;  ///< what their controllers showed after the tick just observed
   std::size_t samples_recorded_ = 0;
   bool started_ = false;
 };
