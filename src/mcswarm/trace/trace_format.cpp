@@ -304,16 +304,6 @@ void arena_section(const Trace& trace, SectionWriter& w) {
   }
 }
 
-/// One pose component as a double.
-double component(const Pose& pose, std::size_t c) { return c == 0 ? pose.position.x : c == 1 ? pose.position.y : pose.yaw; }
-
-// Poses: 3N series (robot r, component c: series 3r + c), each the values of every frame XORed
-// with the previous frame's bits, then split into 8 planes (plane b: byte b of every value, series
-// after series). Neighbouring frames share sign, exponent and leading mantissa bits, so the high
-// planes are nearly all zero and compress to almost nothing, while every value stays exact. The
-// low planes are close to random: those with at most half zero bytes are stored as they are,
-// which costs some space and saves most of the time deflating them would take. (One plane at a
-// time, so that the packing changes rarely: each change costs zlib a reset of its tables.)
 /// Writes the tick of each event of a list as the difference from the previous one (the first
 /// from the block's start), checking that it is in the block.
 class TickDeltas {
@@ -330,7 +320,18 @@ class TickDeltas {
   std::int64_t previous_;
 };
 
-void pose_section(const Trace& trace, const TraceBlockRange& range, SectionWriter& w) {
+/// One pose component as a double.
+double component(const Pose& pose, std::size_t c) { return c == 0 ? pose.position.x : c == 1 ? pose.position.y : pose.yaw; }
+
+// Poses: 3N series (robot r, component c: series 3r + c), each the values of every frame of the
+// block XORed with the previous frame's bits, then split into 8 planes (plane b: byte b of every
+// value, series after series). Neighbouring frames share sign, exponent and leading mantissa
+// bits, so the high planes are nearly all zero and compress to almost nothing, while every value
+// stays exact. The low planes are close to random: those with at most half zero bytes are stored
+// as they are, which costs some space and saves most of the time deflating them would take. (One
+// plane after the other, so that the packing changes rarely: each change costs zlib a reset of
+// its tables.) `planes` is scratch memory for the planes.
+void pose_section(const Trace& trace, const TraceBlockRange& range, std::vector<char>& planes, SectionWriter& w) {
   const std::size_t robots = trace.robot_count();
   const std::size_t frames = trace.pose_ticks.size();
   MCSWARM_ASSERT(trace.poses.size() == frames * robots, "trace poses do not match frames x robots");
@@ -338,26 +339,29 @@ void pose_section(const Trace& trace, const TraceBlockRange& range, SectionWrite
   w.u32(count32(frames));
   TickDeltas ticks(range);
   for (const Tick tick : trace.pose_ticks) ticks.write(w, tick);
-  // Plane by plane, each computed from the poses (the XORs are cheap; a copy of all of them
-  // would be fresh memory the size of the section).
-  std::string plane(kPoseComponents * robots * frames, '\0');
-  for (std::size_t b = 0; b < 8; ++b) {
-    std::size_t zeros = 0;
-    std::size_t i = 0;
-    for (std::size_t r = 0; r < robots; ++r) {
-      for (std::size_t c = 0; c < kPoseComponents; ++c) {
-        std::uint64_t previous = 0;
-        for (std::size_t f = 0; f < frames; ++f, ++i) {
-          const auto bits = std::bit_cast<std::uint64_t>(component(trace.poses[f * robots + r], c));
-          const auto byte = static_cast<std::uint8_t>((bits ^ previous) >> (8 * b));
-          previous = bits;
-          plane[i] = static_cast<char>(byte);
-          zeros += byte == 0 ? 1 : 0;
+  // All eight planes in one pass over the poses, into memory reused from block to block.
+  const std::size_t values = kPoseComponents * robots * frames;
+  planes.resize(8 * values);
+  std::array<std::size_t, 8> zeros{};
+  std::size_t i = 0;
+  for (std::size_t r = 0; r < robots; ++r) {
+    for (std::size_t c = 0; c < kPoseComponents; ++c) {
+      std::uint64_t previous = 0;
+      for (std::size_t f = 0; f < frames; ++f, ++i) {
+        const auto bits = std::bit_cast<std::uint64_t>(component(trace.poses[f * robots + r], c));
+        const std::uint64_t word = bits ^ previous;
+        previous = bits;
+        for (std::size_t b = 0; b < 8; ++b) {
+          const auto byte = static_cast<std::uint8_t>(word >> (8 * b));
+          planes[b * values + i] = static_cast<char>(byte);
+          zeros[b] += byte == 0 ? 1 : 0;
         }
       }
     }
-    w.pack_as(2 * zeros > plane.size() ? Packing::kRunLength : Packing::kStored);
-    w.raw(plane);
+  }
+  for (std::size_t b = 0; b < 8; ++b) {
+    w.pack_as(2 * zeros[b] > values ? Packing::kRunLength : Packing::kStored);
+    w.raw({planes.data() + b * values, values});
   }
 }
 
@@ -501,6 +505,7 @@ struct TraceWriter::State {
   Sink sink;
   SectionWriter section;
   OutputBytes out;
+  std::vector<char> pose_planes;  ///< pose_section's scratch, reused
   TraceHeader header;
   std::size_t blocks = 0;   ///< in the trace
   std::size_t written = 0;  ///< blocks written so far
@@ -541,7 +546,7 @@ void TraceWriter::write_block(const Trace& block) {
                  "a trace needs one event list per robot");
   const TraceBlockRange range = trace_block_range(s.header, s.written);
   s.write_section(kBlockTag, [&](SectionWriter& w) { block_section(range, w); });
-  s.write_section(kPoseTag, [&](SectionWriter& w) { pose_section(block, range, w); });
+  s.write_section(kPoseTag, [&](SectionWriter& w) { pose_section(block, range, s.pose_planes, w); });
   s.write_section(kSlotTag, [&](SectionWriter& w) { slot_section(block, range, w); });
   s.write_section(kCriticalityTag, [&](SectionWriter& w) { criticality_section(block, range, w); });
   s.write_section(kMapsTag, [&](SectionWriter& w) { maps_section(block, range, w); });
