@@ -327,8 +327,9 @@ double component(const Pose& pose, std::size_t c) { return c == 0 ? pose.positio
 // block XORed with the previous frame's bits, then split into 8 planes (plane b: byte b of every
 // value, series after series). Neighbouring frames share sign, exponent and leading mantissa
 // bits, so the high planes are nearly all zero and compress to almost nothing, while every value
-// stays exact. The low planes are close to random: those with at most half zero bytes are stored
-// as they are, which costs some space and saves most of the time deflating them would take. (One
+// stays exact. The lower planes are close to random or only partly zero: those with at most 90 %
+// zero bytes are stored as they are, which costs some space (about a tenth of the trace) and saves
+// most of the time deflating them would take. (One
 // plane after the other, so that the packing changes rarely: each change costs zlib a reset of
 // its tables.) `planes` is scratch memory for the planes.
 void pose_section(const Trace& trace, const TraceBlockRange& range, std::vector<char>& planes, SectionWriter& w) {
@@ -360,7 +361,7 @@ void pose_section(const Trace& trace, const TraceBlockRange& range, std::vector<
     }
   }
   for (std::size_t b = 0; b < 8; ++b) {
-    w.pack_as(2 * zeros[b] > values ? Packing::kRunLength : Packing::kStored);
+    w.pack_as(10 * zeros[b] > 9 * values ? Packing::kRunLength : Packing::kStored);
     w.raw({planes.data() + b * values, values});
   }
 }
