@@ -163,6 +163,13 @@ TEST(Config, KAndDropoffFactorAreExclusive) {
   EXPECT_DOUBLE_EQ(link_k(config.link), 0.125);
 }
 
+// Runs are stored and plotted under link_k: a bursty link with the paper's k in its good state is
+// a run at that k, a model without a k is one at 0.
+TEST(Config, TheLinkKOfEveryModel) {
+  EXPECT_DOUBLE_EQ(link_k(parse_config(with_text("[radio.link]\nmodel = \"gilbert-elliott\"\nk = 0.5\n")).link), 0.5);
+  EXPECT_DOUBLE_EQ(link_k(parse_config(with_text("[radio.link]\nmodel = \"perfect\"\n")).link), 0.0);
+}
+
 TEST(Config, KeysOfAlternativesNotSelectedAreIgnoredAndOthersStillUnknown) {
   const auto config = parse_config(with_text("[radio.link]\nmodel = \"perfect\"\nk = 0.5\nrange = 3.0\n"));
   EXPECT_EQ(config.link.name(), "perfect");

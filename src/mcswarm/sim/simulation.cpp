@@ -13,6 +13,7 @@ namespace mcswarm {
 
 double link_k(const LinkModel& link) {
   if (const auto* paper = std::get_if<PaperLinkModel>(&link.alternative())) return 1.0 / paper->dropoff_factor;
+  if (const auto* bursty = std::get_if<GilbertElliottLink>(&link.alternative())) return 1.0 / bursty->good.dropoff_factor;
   return 0.0;
 }
 

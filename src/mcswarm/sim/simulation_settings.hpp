@@ -33,7 +33,8 @@ struct SimulationSettings {
   std::shared_ptr<const ControllerFactory> controller;
 };
 
-/// The paper's k of the link model (1/dropoff factor), or 0 for models without one.
+/// The paper's k of the link model (1/dropoff factor; the good state's for Gilbert-Elliott), or 0
+/// for models without one. Runs are stored and plotted under this k.
 double link_k(const LinkModel& link);
 
 }  // namespace mcswarm
