@@ -54,7 +54,7 @@ TEST(ConfigDocs, EveryAlternativeOfTheSettingsIsDeclared) {
 TEST(ConfigDocs, TheReferenceShowsTypesDefaultsRangesUnitsAndNotes) {
   const std::string docs = config_reference_markdown();
   EXPECT_THAT(docs, HasSubstr("| `k` | float | `0.25` | > 0 | 1/m | fall-off"));
-  EXPECT_THAT(docs, HasSubstr("| `robot_count` | integer | `10` | in [1, 64] |  | robots"));
+  EXPECT_THAT(docs, HasSubstr("| `robot_count` | integer | `10` | in [1, 1024] |  | robots"));
   EXPECT_THAT(docs, HasSubstr("### `model = \"unit-disc\"`: PDR pdr up to range, 0 beyond"));
   EXPECT_THAT(docs, HasSubstr("### `cohesion = \"half\"` (or `hc`)"));
   EXPECT_THAT(docs, HasSubstr("| `half_coefficient` | float | `1.0` | >= 0 | points/m^3 |"));

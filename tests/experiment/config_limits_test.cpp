@@ -97,24 +97,25 @@ TEST(ConfigLimits, SizesAndCountsAreBounded) {
   EXPECT_THAT(error_of("[arena]\nhalf_extent = 1e9\n"), HasSubstr("must be in (0, 50]"));
   EXPECT_THAT(error_of("", {"arena.half_extent=1000"}), HasSubstr("--set arena.half_extent=1000: arena.half_extent"));
   EXPECT_THAT(error_of("[arena]\nwall_thickness = 100.0\n"), HasSubstr("must be in (0, 1]"));
-  EXPECT_THAT(error_of("[arena]\nrobot_count = 1000000000\n"), HasSubstr("must be in [1, 64]"));
+  EXPECT_THAT(error_of("[arena]\nrobot_count = 1000000000\n"), HasSubstr("must be in [1, 1024]"));
   EXPECT_THAT(error_of("[arena]\nmax_robot_retries = 2147483647\n"), HasSubstr("must be in [0, 10000]"));
   EXPECT_THAT(error_of("[arena]\nobstacle_max_redraws = 2147483647\n"), HasSubstr("must be in [0, 10000]"));
   EXPECT_THAT(error_of("[[arena.obstacle_groups]]\nid_prefix = \"b\"\nsize_x = 1e6\nsize_y = 1\n"),
               HasSubstr("arena.obstacle_groups[0].size_x: 1000000 is out of range: must be in (0, 10]"));
   EXPECT_THAT(error_of("[[arena.obstacle_groups]]\nid_prefix = \"b\"\nsize_x = 1\nsize_y = 1\nmax_count = 2147483647\n"),
-              HasSubstr("max_count: 2147483647 is out of range: must be in [0, 60]"));
-  // Sixty per group is allowed, but not more than sixty in all (the scene holds 64 shapes with the walls).
-  EXPECT_THAT(error_of("[[arena.obstacle_groups]]\nid_prefix = \"a\"\nshape = \"cylinder\"\nradius = 0.01\nmax_count = 40\n"
-                       "[[arena.obstacle_groups]]\nid_prefix = \"b\"\nshape = \"cylinder\"\nradius = 0.01\nmax_count = 40\n"),
-              HasSubstr("the groups' max_count add up to 80 obstacles; at most 60 fit"));
+              HasSubstr("max_count: 2147483647 is out of range: must be in [0, 10000]"));
+  // Ten thousand per group is allowed, but not more than ten thousand in all (the generator's cost
+  // grows with the square of the total).
+  EXPECT_THAT(error_of("[[arena.obstacle_groups]]\nid_prefix = \"a\"\nshape = \"cylinder\"\nradius = 0.01\nmax_count = 6000\n"
+                       "[[arena.obstacle_groups]]\nid_prefix = \"b\"\nshape = \"cylinder\"\nradius = 0.01\nmax_count = 6000\n"),
+              HasSubstr("the groups' max_count add up to 12000 obstacles; at most 10000 are allowed"));
   EXPECT_THAT(error_of("[experiment]\nduration_s = 10000000\n"), HasSubstr("must be in [1, 1000000]"));
   EXPECT_THAT(error_of("[explorer]\nposition_expiry_ticks = 9223372036854775807\n"), HasSubstr("must be in [0, 1000000000000]"));
   std::string buffers;
   for (int i = 0; i < 300; ++i) buffers += fmt::format("[[radio.mac.buffers]]\nname = \"b{}\"\n", i);
   EXPECT_THAT(error_of(buffers), HasSubstr("radio.mac.buffers: 300 tables; at most 255 are allowed"));
-  EXPECT_THAT(error_of("[radio.mac]\nslot_table = [" + repeated("\"1\"", 100, ", ") + "]\n"),
-              HasSubstr("radio.mac.slot_table: 100 rows; at most 64 (one per node)"));
+  EXPECT_THAT(error_of("[radio.mac]\nslot_table = [" + repeated("\"1\"", 1025, ", ") + "]\n"),
+              HasSubstr("radio.mac.slot_table: 1025 rows; at most 1024 (one per node)"));
 }
 
 TEST(ConfigLimits, SweepsAreBoundedBeforeTheyAreExpanded) {
@@ -137,7 +138,7 @@ TEST(ConfigLimits, TheLargestAllowedArenaStillBuildsItsScene) {
   const StaticScene scene(arena);
   EXPECT_EQ(arena.walls.size(), 4u);
   EXPECT_GE(scene.shapes().size(), 4u);
-  EXPECT_FALSE(scene.shapes_near({49.6, 0.0}, 0.2).empty());  // the east wall's inner face is at 49.5 m
+  EXPECT_FALSE(scene.shapes_near({49.45, 0.0}, 0.1).empty());  // the east wall's inner face is at 49.5 m
 }
 
 }  // namespace

@@ -114,8 +114,8 @@ TEST(Config, OutOfRangeNamesTheKeyAndTheRangeCompactly) {
   EXPECT_EQ(error_of(with_text("[radio.link]\nk = -1\n")), "test.toml:2: radio.link.k: -1 is out of range: must be > 0");
   EXPECT_EQ(error_of(with_text("[radio.link]\npdr_max = 1.5\n")),
             "test.toml:2: radio.link.pdr_max: 1.5 is out of range: must be in (0, 1]");
-  EXPECT_EQ(error_of(with_text("[arena]\nrobot_count = 100\n")),
-            "test.toml:2: arena.robot_count: 100 is out of range: must be in [1, 64]");
+  EXPECT_EQ(error_of(with_text("[arena]\nrobot_count = 1025\n")),
+            "test.toml:2: arena.robot_count: 1025 is out of range: must be in [1, 1024]");
   EXPECT_EQ(error_of(with_text("[experiment]\nduration_s = 0\n")),
             "test.toml:2: experiment.duration_s: 0 is out of range: must be in [1, 1000000]");
   EXPECT_EQ(error_of(with_text("[arena]\nhalf_extent = 1e300\n")),
@@ -138,7 +138,7 @@ TEST(Config, IntegersThatDoNotFitAreRefusedNotWrapped) {
   EXPECT_THAT(error_of(with_text("[arena.robot_count]\n")), HasSubstr("arena.robot_count: expected an integer"));
   EXPECT_EQ(error_of(with_text("[[arena.obstacle_groups]]\nid_prefix = \"a\"\nradius = 1.0\nshape = \"cylinder\"\n"
                                "max_count = 2147483648\n")),
-            "test.toml:5: arena.obstacle_groups[0].max_count: 2147483648 is out of range: must be in [0, 60]");
+            "test.toml:5: arena.obstacle_groups[0].max_count: 2147483648 is out of range: must be in [0, 10000]");
   EXPECT_THAT(error_of(with_text("[experiment]\nseed = 18446744073709551615\n")), HasSubstr("test.toml:2:"));
   EXPECT_EQ(error_of(builtin_with({"experiment.seed=18446744073709551615"})),
             "--set experiment.seed=18446744073709551615: experiment.seed: 18446744073709551615 is out of range: "

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "mcswarm/core/error.hpp"
@@ -154,19 +156,6 @@ TEST(StaticShape, RejectsBadSizes) {
   EXPECT_THROW((void)StaticShape::from(Cylinder{"bad", {0, 0}, -0.1}), Error);
 }
 
-TEST(SmallIndexSet, InsertContainsIterate) {
-  SmallIndexSet s;
-  EXPECT_TRUE(s.empty());
-  s.insert(3);
-  s.insert(0);
-  s.insert(63);
-  EXPECT_EQ(s.size(), 3U);
-  EXPECT_TRUE(s.contains(63));
-  EXPECT_FALSE(s.contains(4));
-  std::vector<std::size_t> members(s.begin(), s.end());
-  EXPECT_EQ(members, (std::vector<std::size_t>{0, 3, 63}));
-}
-
 // --- StaticScene -------------------------------------------------------------------------------
 
 /// The reference's walls (section 6) plus obstacles of every kind, some yawed.
@@ -179,6 +168,15 @@ Arena test_arena() {
                      Cylinder{"cyl-l-0", {1.8, -1.2}, 0.2},           Cylinder{"cyl-s-0", {-2.0, 1.9}, 0.1},
                      Cylinder{"cyl-s-1", {0.5, 0.3}, 0.1}};
   return arena;
+}
+
+std::vector<std::size_t> members(NearShapes near) { return {near.begin(), near.end()}; }
+
+std::vector<std::size_t> brute_force_near(const StaticScene& scene, Vec2 point, double radius) {
+  std::vector<std::size_t> near;
+  for (std::size_t k = 0; k < scene.shapes().size(); ++k)
+    if (surface_distance(scene.shapes()[k], point).distance <= radius) near.push_back(k);
+  return near;
 }
 
 std::optional<RayHit> brute_force_cast(const StaticScene& scene, Vec2 origin, Vec2 direction, double max_range) {
@@ -235,27 +233,25 @@ TEST(StaticScene, ShapesNearMatchesBruteForce) {
   int non_empty = 0;
   for (int i = 0; i < 40000; ++i) {
     const Vec2 p{random.uniform(-3.3, 3.3), random.uniform(-3.3, 3.3)};
-    const double radius = random.uniform(0.0, 0.6);
-    SmallIndexSet expected;
-    for (std::size_t k = 0; k < scene.shapes().size(); ++k)
-      if (surface_distance(scene.shapes()[k], p).distance <= radius) expected.insert(k);
-    ASSERT_EQ(scene.shapes_near(p, radius), expected) << "query " << i;
+    const double radius = random.uniform(0.0, StaticScene::kMaxNearRadius);
+    const std::vector<std::size_t> expected = brute_force_near(scene, p, radius);
+    ASSERT_EQ(members(scene.shapes_near(p, radius)), expected) << "query " << i;
     non_empty += expected.empty() ? 0 : 1;
   }
-  EXPECT_GT(non_empty, 5000);
+  EXPECT_GT(non_empty, 4000);  // the sample really exercises shapes near
 }
 
 TEST(StaticScene, OpenSpaceHasNoNearShapes) {
   const StaticScene scene(test_arena());
   EXPECT_TRUE(scene.shapes_near({0.0, 0.0}, 0.14).empty());
   // 0.1 from the north wall's inner face (y = 2.995).
-  EXPECT_EQ(scene.shapes_near({0.0, 2.895}, 0.1 + 1e-9), SmallIndexSet(1U << 0));
+  EXPECT_EQ(members(scene.shapes_near({0.0, 2.895}, 0.1 + 1e-9)), std::vector<std::size_t>{0});
 }
 
 TEST(StaticScene, EmptyArena) {
   const StaticScene scene{Arena{}};
   EXPECT_TRUE(scene.shapes().empty());
-  EXPECT_TRUE(scene.shapes_near({0, 0}, 10.0).empty());
+  EXPECT_TRUE(scene.shapes_near({0, 0}, StaticScene::kMaxNearRadius).empty());
   EXPECT_FALSE(scene.cast_ray({0, 0}, {1, 0}, 10.0));
 }
 
@@ -263,8 +259,8 @@ TEST(StaticScene, CandidateCastsMatchBruteForceAlsoWhenGrazing) {
   // The candidate cast skips shapes whose bounding rectangle the ray's misses. Rays that end on a
   // face, run along one, or stop just short of one must give exactly the brute-force answer.
   const StaticScene scene(test_arena());
-  SmallIndexSet all;
-  for (std::size_t i = 0; i < scene.shapes().size(); ++i) all.insert(i);
+  std::vector<std::size_t> all(scene.shapes().size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
   struct Ray {
     Vec2 origin, direction;
     double range;
@@ -321,10 +317,74 @@ TEST(StaticScene, ClearanceOfAnEmptySceneIsInfinite) {
   EXPECT_EQ(scene.clearance({0.0, 0.0}), std::numeric_limits<double>::infinity());
 }
 
-TEST(StaticScene, RejectsTooManyShapes) {
+/// A 60 x 60 m arena (the size of a 1000-robot swarm at the paper's density) with 1200 obstacles of
+/// every kind on a jittered lattice, some of them touching.
+Arena large_arena() {
   Arena arena;
-  for (int i = 0; i < 65; ++i) arena.obstacles.emplace_back(Cylinder{"c", {0.1 * i, 0}, 0.01});
+  arena.half_extent = 30.0;
+  arena.walls = {Box{"wall-n", {0, 30}, {60, 0.01}, 0}, Box{"wall-s", {0, -30}, {60, 0.01}, 0},
+                 Box{"wall-e", {30, 0}, {0.01, 60}, 0}, Box{"wall-w", {-30, 0}, {0.01, 60}, 0}};
+  RandomStream random(stream_key(5, StreamKind::kNodePlacement, 99));
+  for (int i = 0; i < 1200; ++i) {
+    const Vec2 centre{-29.0 + 1.7 * (i % 35) + random.uniform(-0.6, 0.6), -29.0 + 1.7 * (i / 35) + random.uniform(-0.6, 0.6)};
+    if (i % 3 == 0)
+      arena.obstacles.emplace_back(Cylinder{"c", centre, random.uniform(0.05, 0.3)});
+    else
+      arena.obstacles.emplace_back(Box{"b", centre, {random.uniform(0.1, 0.5), random.uniform(0.1, 0.5)},
+                                       static_cast<int>(random.below(360))});
+  }
+  return arena;
+}
+
+TEST(StaticScene, ALargeSceneMatchesBruteForce) {
+  // Any number of shapes: proximity queries, rangefinder rays and rays across the whole arena (the
+  // walk over the bins) give exactly the brute-force answers, ties to the lowest index included.
+  const StaticScene scene(large_arena());
+  ASSERT_EQ(scene.shapes().size(), 1204U);
+  RandomStream random(stream_key(6, StreamKind::kNodePlacement, 99));
+  int hits = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Vec2 p{random.uniform(-31.0, 31.0), random.uniform(-31.0, 31.0)};
+    const double radius = random.uniform(0.0, StaticScene::kMaxNearRadius);
+    ASSERT_EQ(members(scene.shapes_near(p, radius)), brute_force_near(scene, p, radius)) << "query " << i;
+    const Vec2 direction = unit_vector(random.uniform(-kPi, kPi));
+    const double range = i % 2 == 0 ? random.uniform(0.0, 90.0) : random.uniform(0.0, 0.15);
+    const auto expected = brute_force_cast(scene, p, direction, range);
+    const auto got = scene.cast_ray(p, direction, range);
+    ASSERT_EQ(expected.has_value(), got.has_value()) << "ray " << i;
+    if (expected) {
+      ++hits;
+      EXPECT_EQ(expected->distance, got->distance) << "ray " << i;
+      EXPECT_EQ(expected->shape, got->shape) << "ray " << i;
+    }
+  }
+  EXPECT_GT(hits, 1500);
+}
+
+TEST(StaticScene, AxisAlignedRaysAlongBinEdgesFindTheFirstHit) {
+  // Rays along the grid lines and through bin corners, where the walk steps in x and y at once.
+  const StaticScene scene(large_arena());
+  for (int i = -100; i <= 100; ++i) {
+    const double c = 0.25 * i;
+    for (const auto& [origin, direction] : {std::pair{Vec2{-31.0, c}, Vec2{1, 0}}, std::pair{Vec2{c, 31.0}, Vec2{0, -1}},
+                                            std::pair{Vec2{c, c}, unit(1, 1)}, std::pair{Vec2{c, -c}, unit(-1, 1)}}) {
+      const auto expected = brute_force_cast(scene, origin, direction, 100.0);
+      const auto got = scene.cast_ray(origin, direction, 100.0);
+      ASSERT_EQ(expected.has_value(), got.has_value()) << c;
+      if (expected) {
+        EXPECT_EQ(expected->distance, got->distance) << c;
+        EXPECT_EQ(expected->shape, got->shape) << c;
+      }
+    }
+  }
+}
+
+TEST(StaticScene, RejectsTooManyShapesNearOneBin) {
+  Arena arena;
+  for (int i = 0; i < 65; ++i) arena.obstacles.emplace_back(Cylinder{"c", {0.001 * i, 0}, 0.01});
   EXPECT_THROW(StaticScene{arena}, Error);
+  arena.obstacles.pop_back();
+  EXPECT_NO_THROW(StaticScene{arena});
 }
 
 }  // namespace

@@ -840,9 +840,8 @@ void check_obstacle_total(const ArenaGeneratorSettings& arena) {
   int total = 0;
   for (const ObstacleGroupSettings& group : arena.obstacle_groups) total += group.max_count;
   if (total > kMaxObstacles) {
-    fail("arena.obstacle_groups: the groups' max_count add up to {} obstacles; at most {} fit in the scene (with the "
-         "four walls)",
-         total, kMaxObstacles);
+    fail("arena.obstacle_groups: the groups' max_count add up to {} obstacles; at most {} are allowed", total,
+         kMaxObstacles);
   }
 }
 

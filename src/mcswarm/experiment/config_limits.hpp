@@ -13,8 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "mcswarm/radio/frame.hpp"
-#include "mcswarm/world/raycast.hpp"
+#include "mcswarm/sim/simulation_settings.hpp"
 
 namespace mcswarm {
 
@@ -22,9 +21,8 @@ namespace mcswarm {
 inline constexpr std::size_t kMaxConfigBytes = 1 << 20;
 /// The deepest nesting of tables and arrays in a config or a --set value (real configs use 4).
 inline constexpr std::size_t kMaxConfigNesting = 32;
-/// Robots per run (arena.robot_count); the radio itself takes up to kMaxRadioNodes (1024) nodes.
-inline constexpr int kMaxRobots = 64;
-static_assert(static_cast<std::size_t>(kMaxRobots) <= kMaxRadioNodes);
+// Robots per run (arena.robot_count): kMaxRobots (1024) of sim/simulation_settings.hpp, the
+// simulation's own limit.
 /// Simulated seconds per run: the per-second series is reserved up front (64 bytes per second).
 inline constexpr std::int64_t kMaxDurationSeconds = 1'000'000;
 /// Any key counted in ticks (10 ms), so that tick arithmetic stays far from overflow.
@@ -36,9 +34,11 @@ inline constexpr double kMaxArenaHalfExtent = 50.0;
 inline constexpr double kMaxObstacleSize = 10.0;
 /// The thickest wall, m.
 inline constexpr double kMaxWallThickness = 1.0;
-/// Obstacles per arena (the total of the groups' max_count): the static scene holds at most
-/// StaticScene::kMaxShapes shapes, four of which are the walls.
-inline constexpr int kMaxObstacles = static_cast<int>(StaticScene::kMaxShapes) - 4;
+/// Obstacles per arena (the total of the groups' max_count): the generator checks each draw against
+/// every placed obstacle, so its cost grows with the square of this. 10 000 is twice the paper's
+/// density (17 obstacles at most on 36 m^2) over the largest arena (100 m x 100 m); any number of
+/// them fits the static scene, as long as at most StaticScene::kMaxShapesPerBin come near one bin.
+inline constexpr int kMaxObstacles = 10'000;
 /// Placement retries of a robot and redraws of an obstacle; each retry checks every placed one.
 inline constexpr int kMaxPlacementRetries = 10'000;
 /// MAC buffers (buffer ids are 8 bits).

@@ -1,7 +1,6 @@
 #include "mcswarm/robot/contacts.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "mcswarm/core/assert.hpp"
@@ -23,15 +22,11 @@ Separation separation(Vec2 a, Vec2 b) {
   return {length > 0.0 ? offset * (1.0 / length) : Vec2{1.0, 0.0}, length};
 }
 
-bool any_robot_candidates(const ContactCandidates& candidates) {
-  return std::any_of(candidates.robots.begin(), candidates.robots.end(),
-                     [](SmallIndexSet s) { return !s.empty(); });
-}
-
-void check_candidates(std::span<BodyState> bodies, const ContactCandidates& candidates) {
-  MCSWARM_ASSERT(candidates.static_shapes.size() == bodies.size() && candidates.robots.size() == bodies.size(),
-                 "contact candidates must have one entry per body");
-  MCSWARM_ASSERT(bodies.size() <= kMaxBodies, "too many bodies");
+void check_candidates(std::span<BodyState> bodies, const ContactCandidates& candidates, std::span<Vec2> scratch) {
+  MCSWARM_ASSERT(candidates.static_shapes.size() == candidates.bodies.size() &&
+                     scratch.size() == candidates.bodies.size(),
+                 "contact candidates and scratch must have one entry per body taking part");
+  MCSWARM_ASSERT(candidates.bodies.empty() || candidates.bodies.back() < bodies.size(), "candidate body out of range");
 }
 
 }  // namespace
@@ -64,34 +59,34 @@ Vec2 robot_contact_velocity_change(const BodyState& a, const BodyState& b, Vec2 
 }
 
 void separate_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                     const ContactCandidates& candidates) {
-  check_candidates(bodies, candidates);
+                     const ContactCandidates& candidates, std::span<Vec2> scratch) {
+  check_candidates(bodies, candidates, scratch);
   const double radius = spec.body_radius;
+  const std::span<const std::uint32_t> members = candidates.bodies;
 
-  if (any_robot_candidates(candidates)) {
+  if (!candidates.robots.empty()) {
     // Jacobi: every pair's correction is computed from the positions before the pass.
-    std::array<Vec2, kMaxBodies> shifts{};
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      for (const std::size_t j : candidates.robots[i]) {
-        const Separation s = separation(bodies[i].pose.position, bodies[j].pose.position);
-        const double overlap = 2.0 * radius - s.distance;
-        if (overlap <= 0.0) continue;
-        shifts[i] -= s.normal * (0.5 * overlap);
-        shifts[j] += s.normal * (0.5 * overlap);
-      }
+    const std::span<Vec2> shifts = scratch;
+    std::fill(shifts.begin(), shifts.end(), Vec2{});
+    for (const BodyPair& pair : candidates.robots) {
+      const Separation s = separation(bodies[members[pair.first]].pose.position, bodies[members[pair.second]].pose.position);
+      const double overlap = 2.0 * radius - s.distance;
+      if (overlap <= 0.0) continue;
+      shifts[pair.first] -= s.normal * (0.5 * overlap);
+      shifts[pair.second] += s.normal * (0.5 * overlap);
     }
-    for (std::size_t i = 0; i < bodies.size(); ++i) bodies[i].pose.position += shifts[i];
+    for (std::size_t k = 0; k < members.size(); ++k) bodies[members[k]].pose.position += shifts[k];
   }
 
   // Static shapes come last, so that what robots do to each other never leaves one inside a wall.
   // With one candidate shape a single push is exact; a body wedged between several shapes takes
   // passes until none pushes (or kContactIterations).
   const std::span<const StaticShape> shapes = scene.shapes();
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const SmallIndexSet near = candidates.static_shapes[i];
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const NearShapes near = candidates.static_shapes[m];
     if (near.empty()) continue;
     const int passes = near.size() == 1 ? 1 : kContactIterations;
-    Vec2& position = bodies[i].pose.position;
+    Vec2& position = bodies[members[m]].pose.position;
     for (int pass = 0; pass < passes; ++pass) {
       bool pushed = false;
       for (const std::size_t k : near) {
@@ -106,44 +101,47 @@ void separate_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span
 }
 
 void resolve_contact_velocities(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                                const ContactCandidates& candidates) {
-  check_candidates(bodies, candidates);
+                                const ContactCandidates& candidates, std::span<Vec2> scratch) {
+  check_candidates(bodies, candidates, scratch);
   const double radius = spec.body_radius;
-  const bool robot_pairs = any_robot_candidates(candidates);
+  const std::span<const std::uint32_t> members = candidates.bodies;
+  const bool robot_pairs = !candidates.robots.empty();
   const std::span<const StaticShape> shapes = scene.shapes();
 
   // A body's contacts with one static shape are settled in one pass; robot pairs and bodies
   // touching several shapes at once take passes until nothing changes (or kContactIterations).
   bool several_contacts = robot_pairs;
-  for (const SmallIndexSet near : candidates.static_shapes) several_contacts = several_contacts || near.size() > 1;
+  for (const NearShapes near : candidates.static_shapes) several_contacts = several_contacts || near.size() > 1;
   const int passes = several_contacts ? kContactIterations : 1;
 
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     if (robot_pairs) {
       // Jacobi, as in separate_bodies: independent of the order of the robots.
-      std::array<Vec2, kMaxBodies> changes{};
-      for (std::size_t i = 0; i < bodies.size(); ++i) {
-        for (const std::size_t j : candidates.robots[i]) {
-          const Separation s = separation(bodies[i].pose.position, bodies[j].pose.position);
-          if (s.distance >= 2.0 * radius + kContactSkin) continue;
-          const Vec2 change = robot_contact_velocity_change(bodies[i], bodies[j], s.normal, radius, spec.robot_friction);
-          if (change == Vec2{}) continue;
-          changes[i] += change;
-          changes[j] -= change;
-          changed = true;
-        }
+      const std::span<Vec2> changes = scratch;
+      std::fill(changes.begin(), changes.end(), Vec2{});
+      for (const BodyPair& pair : candidates.robots) {
+        const BodyState& a = bodies[members[pair.first]];
+        const BodyState& b = bodies[members[pair.second]];
+        const Separation s = separation(a.pose.position, b.pose.position);
+        if (s.distance >= 2.0 * radius + kContactSkin) continue;
+        const Vec2 change = robot_contact_velocity_change(a, b, s.normal, radius, spec.robot_friction);
+        if (change == Vec2{}) continue;
+        changes[pair.first] += change;
+        changes[pair.second] -= change;
+        changed = true;
       }
       if (changed)
-        for (std::size_t i = 0; i < bodies.size(); ++i) bodies[i].velocity += changes[i];
+        for (std::size_t k = 0; k < members.size(); ++k) bodies[members[k]].velocity += changes[k];
     }
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      for (const std::size_t k : candidates.static_shapes[i]) {
-        const SurfaceDistance d = surface_distance(shapes[k], bodies[i].pose.position);
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      BodyState& body = bodies[members[m]];
+      for (const std::size_t k : candidates.static_shapes[m]) {
+        const SurfaceDistance d = surface_distance(shapes[k], body.pose.position);
         if (d.distance >= radius + kContactSkin) continue;
-        const Vec2 change = static_contact_velocity_change(bodies[i], d.normal, radius, spec.wall_friction);
+        const Vec2 change = static_contact_velocity_change(body, d.normal, radius, spec.wall_friction);
         if (change == Vec2{}) continue;
-        bodies[i].velocity += change;
+        body.velocity += change;
         changed = true;
       }
     }

@@ -36,9 +36,11 @@
 // shapes) are handled by repeating the passes, up to kContactIterations times.
 #pragma once
 
+#include <cstdint>
 #include <span>
 
 #include "mcswarm/core/geometry.hpp"
+#include "mcswarm/robot/body_sweep.hpp"
 #include "mcswarm/robot/motion.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
 #include "mcswarm/world/raycast.hpp"
@@ -51,12 +53,12 @@ inline constexpr double kContactSkin = 1e-6;
 /// Passes of the contact resolution per sub-step (the reference's solver also runs 5 iterations).
 inline constexpr int kContactIterations = 5;
 
-static_assert(kMaxBodies <= SmallIndexSet::kCapacity, "neighbour sets must hold every body index");
-
-/// Which contacts each body may have during a tick, found once per tick by the broadphase.
+/// Which contacts the bodies may have during a tick, found once per tick by the broadphase. Only the
+/// bodies that may touch something take part; the others move freely and are not looked at.
 struct ContactCandidates {
-  std::span<const SmallIndexSet> static_shapes;  ///< per body: indices into StaticScene::shapes()
-  std::span<const SmallIndexSet> robots;         ///< per body i: the bodies j > i it may touch
+  std::span<const std::uint32_t> bodies;      ///< the bodies that may touch something, in increasing index
+  std::span<const NearShapes> static_shapes;  ///< per entry of `bodies`: the static shapes it may touch
+  std::span<const BodyPair> robots;           ///< pairs of entries of `bodies` that may touch, sorted
 };
 
 /// The velocity change of a body touching a static surface whose outward unit normal (pointing
@@ -69,12 +71,13 @@ struct ContactCandidates {
 [[nodiscard]] Vec2 robot_contact_velocity_change(const BodyState& a, const BodyState& b, Vec2 normal,
                                                  double body_radius, double friction);
 
-/// Step 1 of a sub-step's contact handling (after integrate_pose): remove overlaps.
+/// Step 1 of a sub-step's contact handling (after integrate_pose): remove overlaps. `scratch` has one
+/// entry per entry of `candidates.bodies` (working memory, so that the call does not allocate).
 void separate_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                     const ContactCandidates& candidates);
+                     const ContactCandidates& candidates, std::span<Vec2> scratch);
 
-/// Step 2 (after apply_servos): resolve the velocities at every contact.
+/// Step 2 (after apply_servos): resolve the velocities at every contact. `scratch` as above.
 void resolve_contact_velocities(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                                const ContactCandidates& candidates);
+                                const ContactCandidates& candidates, std::span<Vec2> scratch);
 
 }  // namespace mcswarm

@@ -22,7 +22,6 @@
 #pragma once
 
 #include <cmath>
-#include <cstddef>
 #include <numbers>
 
 #include "mcswarm/core/geometry.hpp"
@@ -38,10 +37,6 @@ struct BodyState {
   Vec2 velocity;                  ///< world frame, m/s
   double angular_velocity = 0.0;  ///< rad/s, counter-clockwise positive
 };
-
-/// The most bodies one `advance_bodies` or `read_rangefinders` call handles (neighbour sets are one
-/// 64-bit word). A configuration asking for more robots must be rejected before a run starts.
-inline constexpr std::size_t kMaxBodies = 64;
 
 /// What the servos pull a body towards during one tick.
 struct MotionTargets {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/det_math.hpp"
@@ -35,10 +36,11 @@ UnitDirections unit_directions(const PiPuckSpec& spec) {
   return units;
 }
 
-/// The readings of robot `self` that has surfaces (`shapes`) or other robots within reach.
+/// The readings of robot `self` that has surfaces (`shapes`) or other robots (`robots`, indices into
+/// `bodies`) within reach.
+template <class Robots>
 RangeReadings cast_all(const PiPuckSpec& spec, const UnitDirections& units, const StaticScene& scene,
-                       std::span<const BodyState> bodies, std::size_t self, SmallIndexSet shapes,
-                       SmallIndexSet robots) {
+                       std::span<const BodyState> bodies, std::size_t self, NearShapes shapes, const Robots& robots) {
   const Pose pose = bodies[self].pose;
   const dmath::SinCos turn = dmath::sincos(pose.yaw);
   const double c = turn.cos;
@@ -67,34 +69,40 @@ RangeReadings nothing_in_range(const PiPuckSpec& spec) {
 
 RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
                                 std::size_t self) {
-  MCSWARM_ASSERT(self < bodies.size() && bodies.size() <= kMaxBodies, "rangefinder read of a body that is not there");
-  SmallIndexSet robots;
+  MCSWARM_ASSERT(self < bodies.size(), "rangefinder read of a body that is not there");
+  std::vector<std::size_t> robots;
   for (std::size_t j = 0; j < bodies.size(); ++j)
-    if (j != self && within_reach(spec, bodies[self], bodies[j])) robots.insert(j);
-  const SmallIndexSet shapes = scene.shapes_near(bodies[self].pose.position, reach_of(spec));
+    if (j != self && within_reach(spec, bodies[self], bodies[j])) robots.push_back(j);
+  const NearShapes shapes = scene.shapes_near(bodies[self].pose.position, reach_of(spec));
   if (shapes.empty() && robots.empty()) return nothing_in_range(spec);
   return cast_all(spec, unit_directions(spec), scene, bodies, self, shapes, robots);
 }
 
 void read_all_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
-                           std::span<RangeReadings> readings) {
-  MCSWARM_ASSERT(readings.size() == bodies.size() && bodies.size() <= kMaxBodies, "one reading per body");
-  // Each pair once: the squared distance is the same both ways round (a - b is exactly -(b - a)).
-  // Plain words, of which only the used ones are cleared: this runs every tick.
-  std::array<std::uint64_t, kMaxBodies> robots;
-  std::fill_n(robots.begin(), bodies.size(), std::uint64_t{0});
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    for (std::size_t j = i + 1; j < bodies.size(); ++j) {
-      if (within_reach(spec, bodies[i], bodies[j])) {
-        robots[i] |= std::uint64_t{1} << j;
-        robots[j] |= std::uint64_t{1} << i;
-      }
-    }
+                           std::span<RangeReadings> readings, RangefinderScratch& scratch) {
+  MCSWARM_ASSERT(readings.size() == bodies.size(), "one reading per body");
+  // The pairs within reach, both ways round and sorted, so that each robot's neighbours (in
+  // increasing index) follow one another in `pairs`.
+  const double robot_reach = reach_of(spec) + spec.body_radius;
+  const auto in_reach = [&](std::size_t i, std::size_t j) { return within_reach(spec, bodies[i], bodies[j]); };
+  std::vector<BodyPair>& pairs = scratch.pairs_;
+  scratch.sweep_.find_pairs(bodies, robot_reach, in_reach, pairs);
+  std::vector<std::uint32_t>& neighbours = scratch.neighbours_;
+  neighbours.clear();
+  if (!pairs.empty()) {
+    const std::size_t one_way = pairs.size();
+    for (std::size_t k = 0; k < one_way; ++k) pairs.push_back({pairs[k].second, pairs[k].first});
+    std::sort(pairs.begin(), pairs.end());
+    for (const BodyPair& pair : pairs) neighbours.push_back(pair.second);
   }
+  std::size_t next_pair = 0;
+
   std::optional<UnitDirections> units;  // 8 square roots and divisions: only if some robot casts
   for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const SmallIndexSet shapes = scene.shapes_near(bodies[i].pose.position, reach_of(spec));
-    const SmallIndexSet near_robots(robots[i]);
+    const NearShapes shapes = scene.shapes_near(bodies[i].pose.position, reach_of(spec));
+    const std::size_t first_pair = next_pair;
+    while (next_pair < pairs.size() && pairs[next_pair].first == i) ++next_pair;
+    const std::span<const std::uint32_t> near_robots = std::span(neighbours).subspan(first_pair, next_pair - first_pair);
     if (shapes.empty() && near_robots.empty()) {
       readings[i] = nothing_in_range(spec);
       continue;

@@ -1,7 +1,6 @@
 #include "mcswarm/robot/swarm_body.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "mcswarm/core/assert.hpp"
@@ -20,84 +19,78 @@ double broadphase_reach(const PiPuckSpec& spec, std::span<const BodyState> bodie
   return 2.0 * std::sqrt(fastest_squared) * tick_seconds + kBroadphaseMargin;
 }
 
-/// The static shapes body `i` may touch this tick.
-SmallIndexSet static_candidates_of(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
-                                   std::size_t i, double reach) {
-  return scene.shapes_near(bodies[i].pose.position, spec.body_radius + reach);
-}
-
-/// Whether bodies i and j may touch each other this tick.
-bool may_touch(const PiPuckSpec& spec, std::span<const BodyState> bodies, std::size_t i, std::size_t j, double reach) {
-  const double pair_limit = 2.0 * spec.body_radius + 2.0 * reach;
-  return squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit;
-}
-
-bool any_contact_possible(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
-                          double reach) {
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    if (!static_candidates_of(spec, scene, bodies, i, reach).empty()) return true;
-    for (std::size_t j = i + 1; j < bodies.size(); ++j)
-      if (may_touch(spec, bodies, i, j, reach)) return true;
-  }
-  return false;
-}
-
-/// One tick of bodies that cannot touch anything: they do not interact, so each runs all its
-/// sub-steps in one go (the same operations on the same values as the sub-step-major order of
-/// advance_with_contacts), with its state in registers.
-void advance_free(const PiPuckSpec& spec, std::span<BodyState> bodies, std::span<const WheelCommand> commands) {
-  const Substep substep = substep_of(spec);
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    BodyState body = bodies[i];
-    const MotionTargets targets = motion_targets(spec, body.pose.yaw, commands[i]);
-    for (int s = 0; s < spec.physics_substeps; ++s) {
-      integrate_pose(body, substep);
-      apply_servos(body, targets, substep);
-    }
-    bodies[i] = body;
-  }
-}
-
-/// One tick with contacts possible: the sub-steps in the order of the header comment. The motion
-/// targets come from the start-of-tick headings and stay fixed for the whole tick.
-void advance_with_contacts(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                           std::span<const WheelCommand> commands, double reach) {
-  const std::size_t count = bodies.size();
-  std::array<SmallIndexSet, kMaxBodies> static_candidates;
-  std::array<SmallIndexSet, kMaxBodies> robot_candidates;
-  std::array<MotionTargets, kMaxBodies> targets;
-  for (std::size_t i = 0; i < count; ++i) {
-    static_candidates[i] = static_candidates_of(spec, scene, bodies, i, reach);
-    for (std::size_t j = i + 1; j < count; ++j)
-      if (may_touch(spec, bodies, i, j, reach)) robot_candidates[i].insert(j);
-    targets[i] = motion_targets(spec, bodies[i].pose.yaw, commands[i]);
-  }
-  const ContactCandidates candidates{std::span(static_candidates).first(count),
-                                     std::span(robot_candidates).first(count)};
-  const Substep substep = substep_of(spec);
+/// One tick of a body that cannot touch anything: it does not interact, so it runs all its sub-steps
+/// in one go (the same operations on the same values as the sub-step-major order of the bodies in
+/// contact), with its state in registers.
+void advance_free(const PiPuckSpec& spec, const Substep& substep, BodyState& body_in_memory, WheelCommand command) {
+  BodyState body = body_in_memory;
+  const MotionTargets targets = motion_targets(spec, body.pose.yaw, command);
   for (int s = 0; s < spec.physics_substeps; ++s) {
-    for (BodyState& body : bodies) integrate_pose(body, substep);
-    separate_bodies(spec, scene, bodies, candidates);
-    for (std::size_t i = 0; i < count; ++i) apply_servos(bodies[i], targets[i], substep);
-    resolve_contact_velocities(spec, scene, bodies, candidates);
+    integrate_pose(body, substep);
+    apply_servos(body, targets, substep);
   }
+  body_in_memory = body;
 }
 
 }  // namespace
 
 void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                    std::span<const WheelCommand> commands) {
+                    std::span<const WheelCommand> commands, PhysicsScratch& scratch) {
   MCSWARM_ASSERT(bodies.size() == commands.size(), "one wheel command per body");
-  MCSWARM_ASSERT(bodies.size() <= kMaxBodies, "too many bodies");
   for (const WheelCommand& c : commands) {
     MCSWARM_ASSERT(std::fabs(c.left) <= spec.max_wheel_speed && std::fabs(c.right) <= spec.max_wheel_speed,
                    "wheel command beyond max_wheel_speed (the controller must cap it)");
   }
   const double reach = broadphase_reach(spec, bodies);
-  if (any_contact_possible(spec, scene, bodies, reach))
-    advance_with_contacts(spec, scene, bodies, commands, reach);
-  else
-    advance_free(spec, bodies, commands);
+
+  // Broadphase: the pairs of bodies that may touch, and every body's static shapes within reach.
+  // The bodies with anything in reach become the members of the contact group, in index order.
+  const double pair_limit = 2.0 * spec.body_radius + 2.0 * reach;
+  const auto may_touch = [&](std::size_t i, std::size_t j) {
+    return squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit;
+  };
+  std::vector<BodyPair>& pairs = scratch.pairs_;
+  scratch.sweep_.find_pairs(bodies, pair_limit, may_touch, pairs);
+  constexpr std::int32_t kFree = -1;
+  constexpr std::int32_t kPaired = 0;  // until numbered below
+  std::vector<std::int32_t>& member_of = scratch.member_of_;
+  member_of.assign(bodies.size(), kFree);
+  for (const BodyPair& pair : pairs) member_of[pair.first] = member_of[pair.second] = kPaired;
+  std::vector<std::uint32_t>& members = scratch.members_;
+  std::vector<NearShapes>& static_shapes = scratch.static_shapes_;
+  members.clear();
+  static_shapes.clear();
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const NearShapes near = scene.shapes_near(bodies[i].pose.position, spec.body_radius + reach);
+    if (near.empty() && member_of[i] == kFree) continue;
+    member_of[i] = static_cast<std::int32_t>(members.size());
+    members.push_back(static_cast<std::uint32_t>(i));
+    static_shapes.push_back(near);
+  }
+
+  const Substep substep = substep_of(spec);
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (member_of[i] == kFree) advance_free(spec, substep, bodies[i], commands[i]);
+  if (members.empty()) return;
+
+  // The contact group, sub-step by sub-step in the order of the header comment. The motion targets
+  // come from the start-of-tick headings and stay fixed for the whole tick. Member numbers grow with
+  // body indices, so the pairs stay sorted.
+  for (BodyPair& pair : pairs) {
+    pair.first = static_cast<std::uint32_t>(member_of[pair.first]);
+    pair.second = static_cast<std::uint32_t>(member_of[pair.second]);
+  }
+  std::vector<MotionTargets>& targets = scratch.targets_;
+  targets.clear();
+  for (const std::uint32_t i : members) targets.push_back(motion_targets(spec, bodies[i].pose.yaw, commands[i]));
+  scratch.corrections_.resize(members.size());
+  const ContactCandidates candidates{members, static_shapes, pairs};
+  for (int s = 0; s < spec.physics_substeps; ++s) {
+    for (const std::uint32_t i : members) integrate_pose(bodies[i], substep);
+    separate_bodies(spec, scene, bodies, candidates, scratch.corrections_);
+    for (std::size_t m = 0; m < members.size(); ++m) apply_servos(bodies[members[m]], targets[m], substep);
+    resolve_contact_velocities(spec, scene, bodies, candidates, scratch.corrections_);
+  }
 }
 
 }  // namespace mcswarm

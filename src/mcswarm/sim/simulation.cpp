@@ -20,7 +20,7 @@ namespace {
 
 void validate_settings(const SimulationSettings& settings, std::size_t robot_count) {
   if (robot_count == 0) fail("the arena has no robots");
-  if (robot_count > kMaxBodies) fail("arena.robot_count = {} is too large: at most {}", robot_count, kMaxBodies);
+  if (robot_count > static_cast<std::size_t>(kMaxRobots)) fail("arena.robot_count = {} is too large: at most {}", robot_count, kMaxRobots);
   if (settings.duration.count() < 1) fail("experiment.duration_s must be at least 1");
   settings.link.validate("radio.link");
   validate(settings.mac, robot_count, "radio.mac");
@@ -87,6 +87,8 @@ SimulationState::SimulationState(const SimulationState& other)
       positions(other.positions),
       ranges(other.ranges),
       perceptions(other.perceptions),
+      physics_scratch(other.physics_scratch),
+      rangefinder_scratch(other.rangefinder_scratch),
       metrics(other.metrics),
       series(other.series) {
   series.reserve(other.series.capacity());
@@ -115,7 +117,7 @@ void observe(SimulationState& state) {
 // Phase 6a: radio reception, rangefinders (no control step moves a body, so all robots read at
 // once) and pose become each robot's perception.
 void sense(const SimulationSpec& spec, SimulationState& state) {
-  read_all_rangefinders(spec.settings.robot, spec.scene, state.bodies, state.ranges);
+  read_all_rangefinders(spec.settings.robot, spec.scene, state.bodies, state.ranges, state.rangefinder_scratch);
   for (std::size_t i = 0; i < state.macs.size(); ++i) {
     MacProtocol& mac = state.macs[i];
     state.messages[i] = mac.receive(state.now, state.received[i]);
@@ -165,7 +167,7 @@ void absorb_map_changes(SimulationState& state) {
 void step(const SimulationSpec& spec, SimulationState& state) {
   ++state.now;                                                                   // 1. clock
   mac_act(state);                                                                // 2. MAC act
-  advance_bodies(spec.settings.robot, spec.scene, state.bodies, state.wheels);  // 3. motion and contacts
+  advance_bodies(spec.settings.robot, spec.scene, state.bodies, state.wheels, state.physics_scratch);  // 3. motion, contacts
   deliver_frames(state);                                                         // 4. medium
   observe(state);                                                                // 5. observe (pre-control)
   sense(spec, state);                                                            // 6. sense and control

@@ -28,6 +28,8 @@
 #include "mcswarm/radio/mac_protocol.hpp"
 #include "mcswarm/radio/slot_medium.hpp"
 #include "mcswarm/robot/motion.hpp"
+#include "mcswarm/robot/rangefinders.hpp"
+#include "mcswarm/robot/swarm_body.hpp"
 #include "mcswarm/sim/ground_truth.hpp"
 #include "mcswarm/sim/metrics.hpp"
 #include "mcswarm/sim/simulation_settings.hpp"
@@ -65,6 +67,8 @@ struct SimulationState {
   std::vector<Vec2> positions;                   ///< scratch: positions after motion
   std::vector<RangeReadings> ranges;             ///< scratch: rangefinder readings after motion
   std::vector<Perception> perceptions;           ///< scratch: what each controller is given (points into this state)
+  PhysicsScratch physics_scratch;                ///< scratch: the physics broadphase's working memory
+  RangefinderScratch rangefinder_scratch;        ///< scratch: the rangefinders' working memory
   SwarmMetrics metrics;
   std::vector<SecondSample> series;              ///< one sample per whole simulated second so far
 

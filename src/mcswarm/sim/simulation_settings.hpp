@@ -5,6 +5,7 @@
 // runs it, except the link model's k, which the paper sweeps (k = 1/4 here).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
@@ -13,11 +14,18 @@
 #include "mcswarm/app/explorer_settings.hpp"
 #include "mcswarm/core/tick.hpp"
 #include "mcswarm/radio/link_model.hpp"
+#include "mcswarm/radio/frame.hpp"
 #include "mcswarm/radio/mac_protocol.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
 #include "mcswarm/world/arena_generator.hpp"
 
 namespace mcswarm {
+
+/// The most robots one run simulates (arena.robot_count): as many as the radio has nodes
+/// (kMaxRadioNodes, the room of a BitField), the largest swarm the simulator is built and tested for.
+/// Nothing else is sized by it: bodies, maps, messages and known robots grow with the swarm.
+inline constexpr int kMaxRobots = 1024;
+static_assert(static_cast<std::size_t>(kMaxRobots) <= kMaxRadioNodes);
 
 struct SimulationSettings {
   Ticks duration = seconds_to_ticks(1200);        ///< simulated time per run

@@ -19,10 +19,6 @@ Vec2 from_box_frame(const StaticShape& box, Vec2 local) {
   return box.axis * local.x + perpendicular(box.axis) * local.y;
 }
 
-/// The largest rectangle half size (or query radius) that one bin answers: the bin margin, less 1 nm
-/// so that rounding in centres and extents can never lose a shape on a bin edge.
-constexpr double kSingleBinRadius = StaticScene::kBinMargin - 1e-9;
-
 /// +1 or -1; zero counts as positive so that degenerate cases pick a definite side.
 constexpr double side_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 
@@ -109,8 +105,6 @@ SurfaceDistance surface_distance(const StaticShape& shape, Vec2 point) {
 
 StaticScene::StaticScene(const Arena& arena) {
   const std::size_t count = arena.walls.size() + arena.obstacles.size();
-  if (count > kMaxShapes)
-    fail("arena has {} walls and obstacles; at most {} are supported", count, kMaxShapes);
   shapes_.reserve(count);
   for (const Box& wall : arena.walls) shapes_.push_back(StaticShape::from(wall));
   wall_count_ = arena.walls.size();
@@ -124,26 +118,40 @@ StaticScene::StaticScene(const Arena& arena) {
   if (shapes_.empty()) return;
 
   // The grid covers the union of the shapes' bounding rectangles grown by the margin; every bin
-  // lists the shapes whose grown rectangle overlaps it.
+  // lists the shapes whose grown rectangle overlaps it, counted first, then filled in shape order.
   const Vec2 margin{kBinMargin, kBinMargin};
   Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   Vec2 hi = -lo;
-  for (const StaticShape& shape : shapes_) {
-    const Vec2 e = bounding_half_extent(shape) + margin;
-    lo = {std::min(lo.x, shape.centre.x - e.x), std::min(lo.y, shape.centre.y - e.y)};
-    hi = {std::max(hi.x, shape.centre.x + e.x), std::max(hi.y, shape.centre.y + e.y)};
+  for (const Bounds& b : bounds_) {
+    lo = {std::min(lo.x, b.lo.x - margin.x), std::min(lo.y, b.lo.y - margin.y)};
+    hi = {std::max(hi.x, b.hi.x + margin.x), std::max(hi.y, b.hi.y + margin.y)};
   }
   grid_origin_ = lo;
   columns_ = std::max<std::ptrdiff_t>(1, static_cast<std::ptrdiff_t>(std::ceil((hi.x - lo.x) / kBinSize)));
   rows_ = std::max<std::ptrdiff_t>(1, static_cast<std::ptrdiff_t>(std::ceil((hi.y - lo.y) / kBinSize)));
-  bins_.assign(static_cast<std::size_t>(columns_ * rows_), SmallIndexSet{});
-  for (std::size_t i = 0; i < shapes_.size(); ++i) {
+  const auto bin_count = static_cast<std::size_t>(columns_ * rows_);
+  const auto for_each_bin_of = [&](std::size_t i, auto&& visit) {
     const Vec2 e = bounding_half_extent(shapes_[i]) + margin;
     const BinSpan span = bin_span(shapes_[i].centre - e, shapes_[i].centre + e);
     for (std::ptrdiff_t r = span.row_lo; r <= span.row_hi; ++r)
-      for (std::ptrdiff_t k = span.column_lo; k <= span.column_hi; ++k)
-        bins_[static_cast<std::size_t>(r * columns_ + k)].insert(i);
+      for (std::ptrdiff_t k = span.column_lo; k <= span.column_hi; ++k) visit(static_cast<std::size_t>(r * columns_ + k));
+  };
+  std::vector<std::uint32_t> listed(bin_count, 0);
+  for (std::size_t i = 0; i < shapes_.size(); ++i) for_each_bin_of(i, [&](std::size_t bin) { ++listed[bin]; });
+  bin_starts_.assign(bin_count + 1, 0);
+  for (std::size_t bin = 0; bin < bin_count; ++bin) {
+    if (listed[bin] > kMaxShapesPerBin) {
+      const Vec2 corner = grid_origin_ + Vec2{static_cast<double>(static_cast<std::ptrdiff_t>(bin) % columns_) * kBinSize,
+                                              static_cast<double>(static_cast<std::ptrdiff_t>(bin) / columns_) * kBinSize};
+      fail("arena: {} walls and obstacles come within {} m of the {} m square at ({:.2f}, {:.2f}) m; at most {} may",
+           listed[bin], kBinMargin, kBinSize, corner.x, corner.y, kMaxShapesPerBin);
+    }
+    bin_starts_[bin + 1] = bin_starts_[bin] + listed[bin];
   }
+  bin_shapes_.resize(bin_starts_.back());
+  std::vector<std::uint32_t> filled(bin_starts_.begin(), bin_starts_.end() - 1);
+  for (std::size_t i = 0; i < shapes_.size(); ++i)
+    for_each_bin_of(i, [&](std::size_t bin) { bin_shapes_[filled[bin]++] = static_cast<std::uint32_t>(i); });
 
   // Clearance: the signed distance to a surface changes by at most the distance moved, so the
   // distance from a cell's centre less half its diagonal bounds the distance from every point of
@@ -155,7 +163,7 @@ StaticScene::StaticScene(const Arena& arena) {
   clearance_rows_ = rows_ * kClearanceCellsPerBin;
   constexpr double kCellSize = kBinSize / kClearanceCellsPerBin;
   const double half_diagonal = 0.5 * std::sqrt(2.0) * kCellSize;
-  clearance_.assign(static_cast<std::size_t>(clearance_columns_ * clearance_rows_), kSingleBinRadius);
+  clearance_.assign(static_cast<std::size_t>(clearance_columns_ * clearance_rows_), kMaxNearRadius);
   for (std::size_t i = 0; i < shapes_.size(); ++i) {
     const Vec2 lo_corner = bounds_[i].lo - margin;
     const Vec2 hi_corner = bounds_[i].hi + margin;
@@ -233,47 +241,86 @@ StaticScene::BinSpan StaticScene::bin_span(Vec2 lo, Vec2 hi) const {
           bin_index(lo.y, grid_origin_.y, rows_), bin_index(hi.y, grid_origin_.y, rows_)};
 }
 
-SmallIndexSet StaticScene::binned(Vec2 lo, Vec2 hi) const {
-  if (bins_.empty()) return {};
-  // Bins list the shapes within kBinMargin of them, so the rectangle may shrink by the margin on
-  // every side (to its centre at most): a shape overlapping [lo, hi] comes within the margin of
-  // the point of the shrunk rectangle nearest to it. Queries of radius up to the margin shrink to a
-  // point, i.e. one bin.
-  const Vec2 centre = (lo + hi) * 0.5;
-  const Vec2 shrunk{std::max(0.5 * (hi.x - lo.x) - kSingleBinRadius, 0.0),
-                    std::max(0.5 * (hi.y - lo.y) - kSingleBinRadius, 0.0)};
-  if (shrunk == Vec2{}) return bin_at(centre);
-  const BinSpan span = bin_span(centre - shrunk, centre + shrunk);
-  SmallIndexSet found;
-  for (std::ptrdiff_t r = span.row_lo; r <= span.row_hi; ++r)
-    for (std::ptrdiff_t k = span.column_lo; k <= span.column_hi; ++k)
-      found = found | bins_[static_cast<std::size_t>(r * columns_ + k)];
-  return found;
+std::size_t StaticScene::bin_at(Vec2 point) const {
+  return static_cast<std::size_t>(bin_index(point.y, grid_origin_.y, rows_) * columns_ +
+                                  bin_index(point.x, grid_origin_.x, columns_));
 }
 
-SmallIndexSet StaticScene::bin_at(Vec2 point) const {
-  return bins_[static_cast<std::size_t>(bin_index(point.y, grid_origin_.y, rows_) * columns_ +
-                                        bin_index(point.x, grid_origin_.x, columns_))];
-}
-
-SmallIndexSet StaticScene::shapes_near_exact(Vec2 point, double radius) const {
-  MCSWARM_ASSERT(!bins_.empty(), "a scene without shapes has infinite clearance");
+NearShapes StaticScene::shapes_near_exact(Vec2 point, double radius) const {
+  MCSWARM_ASSERT(!bin_starts_.empty(), "a scene without shapes has infinite clearance");
   const Bounds query{point - Vec2{radius, radius}, point + Vec2{radius, radius}};
-  // The robots' queries need only the bin of the point itself (binned() would shrink their square
-  // to its centre, which may round to the other side of a bin edge; either bin lists every shape
-  // within the margin of the point).
-  const SmallIndexSet candidates = radius <= kSingleBinRadius ? bin_at(point) : binned(query.lo, query.hi);
-  SmallIndexSet near;
-  for (const std::size_t i : candidates)
-    if (!apart(i, query) && signed_distance(shapes_[i], point) <= radius) near.insert(i);
-  return near;
+  // The bin of the point lists every shape within the margin of it.
+  const std::span<const std::uint32_t> candidates = bin_shapes(bin_at(point));
+  std::uint64_t near = 0;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const std::size_t i = candidates[k];
+    if (!apart(i, query) && signed_distance(shapes_[i], point) <= radius) near |= std::uint64_t{1} << k;
+  }
+  return {candidates.data(), near};
 }
 
 std::optional<RayHit> StaticScene::cast_ray(Vec2 origin, Vec2 unit_direction, double max_range) const {
   MCSWARM_ASSERT(std::isfinite(origin.x) && std::isfinite(origin.y) && max_range >= 0.0 && std::isfinite(max_range),
                  "ray cast needs a finite origin and range");
+  if (bin_starts_.empty()) return std::nullopt;
+  // The part [enter, leave] of the segment inside the grid (outside it every shape is farther than
+  // the margin, so nothing can be hit there).
+  const Vec2 grid_end = grid_origin_ + Vec2{static_cast<double>(columns_) * kBinSize, static_cast<double>(rows_) * kBinSize};
+  double enter = 0.0;
+  double leave = max_range;
+  const double os[2] = {origin.x, origin.y};
+  const double us[2] = {unit_direction.x, unit_direction.y};
+  const double los[2] = {grid_origin_.x, grid_origin_.y};
+  const double his[2] = {grid_end.x, grid_end.y};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (us[axis] == 0.0) {
+      if (os[axis] < los[axis] || os[axis] > his[axis]) return std::nullopt;
+      continue;
+    }
+    double t1 = (los[axis] - os[axis]) / us[axis];
+    double t2 = (his[axis] - os[axis]) / us[axis];
+    if (t1 > t2) std::swap(t1, t2);
+    enter = std::max(enter, t1);
+    leave = std::min(leave, t2);
+  }
+  if (enter > leave) return std::nullopt;
+
+  // Walk the bins the segment passes through, nearest first. A shape the ray enters at distance t
+  // is listed in the bin holding that point, which the walk reaches no earlier than t; so once the
+  // nearest hit so far lies before the bin's exit (with slack for the rounding of the walk), no
+  // later bin can improve on it, not even by a tie with a lower index.
   const Bounds ray = ray_bounds(origin, unit_direction, max_range);
-  return cast_ray(origin, unit_direction, max_range, binned(ray.lo, ray.hi));
+  const Vec2 start = origin + unit_direction * enter;
+  std::ptrdiff_t column = bin_index(start.x, grid_origin_.x, columns_);
+  std::ptrdiff_t row = bin_index(start.y, grid_origin_.y, rows_);
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const auto next_boundary = [&](double u, double o, double lo_edge, std::ptrdiff_t index) {
+    if (u == 0.0) return kInfinity;
+    const double edge = lo_edge + static_cast<double>(index + (u > 0.0 ? 1 : 0)) * kBinSize;
+    return (edge - o) / u;
+  };
+  double next_x = next_boundary(unit_direction.x, origin.x, grid_origin_.x, column);
+  double next_y = next_boundary(unit_direction.y, origin.y, grid_origin_.y, row);
+  const double step_x = unit_direction.x == 0.0 ? kInfinity : kBinSize / std::fabs(unit_direction.x);
+  const double step_y = unit_direction.y == 0.0 ? kInfinity : kBinSize / std::fabs(unit_direction.y);
+  constexpr double kWalkSlack = 1e-9;
+  std::optional<RayHit> first;
+  double limit = max_range;
+  for (;;) {
+    cast_candidates(origin, unit_direction, ray, bin_shapes(static_cast<std::size_t>(row * columns_ + column)), limit,
+                    first);
+    const double exit = std::min(next_x, next_y);
+    if ((first && first->distance < exit - kWalkSlack) || exit > leave) break;
+    if (next_x < next_y) {
+      column += unit_direction.x > 0.0 ? 1 : -1;
+      next_x += step_x;
+    } else {
+      row += unit_direction.y > 0.0 ? 1 : -1;
+      next_y += step_y;
+    }
+    if (column < 0 || column >= columns_ || row < 0 || row >= rows_) break;
+  }
+  return first;
 }
 
 }  // namespace mcswarm

@@ -16,11 +16,15 @@
 //
 // `StaticScene` is the arena prepared once for these queries: each wall and obstacle becomes a
 // `StaticShape` with its axis (cos yaw, sin yaw) and half sizes precomputed, and a uniform grid of
-// 0.25 m bins records, as one 64-bit word per bin, which shapes' bounding rectangles come within
-// 0.15 m of the bin. A query of radius up to 0.15 m (all the robots' queries per tick) then reads
-// the one word of the bin its point falls in, and runs the exact test on the candidates only, so a
-// robot in open space costs one word load. Two shortcuts make the common answers cheaper still,
-// and never change one (each only skips exact tests that would come out negative):
+// 0.25 m bins lists, per bin and in increasing index, the shapes whose bounding rectangles come
+// within 0.15 m of the bin. A query of radius up to 0.15 m (all the robots' queries per tick) then
+// reads the one bin its point falls in, and runs the exact test on that bin's shapes only; its
+// answer (`NearShapes`) is a 64-bit mask over the bin's list, so it costs no allocation. The scene
+// has no limit on the number of shapes (arenas grow with the swarm); only one bin may list at most
+// 64 (64 shapes within a 0.55 m square, far more than a robot could move between). A ray over the
+// whole scene walks the bins along its path, nearest first, and stops once a hit is nearer than
+// the next bin. Two shortcuts make the common answers cheaper still, and never change one (each
+// only skips exact tests that would come out negative):
 //  * a finer grid of 0.05 m cells holds, per cell, a lower bound on the distance from any point
 //    of the cell to any surface (the `clearance`); a proximity query whose radius is below it is
 //    answered "nothing" with one load, which is most queries of robots away from walls;
@@ -150,27 +154,24 @@ inline std::optional<double> cast_ray_box(Vec2 origin, Vec2 unit_direction, doub
   return detail::cast_ray_box(origin, unit_direction, max_range, shape);
 }
 
-/// A set of small indices (0..63) in one machine word: candidate shapes of a query, or neighbouring
-/// robots. Iterating visits the members in increasing order.
-class SmallIndexSet {
+/// The first static shape a ray enters.
+struct RayHit {
+  double distance = 0.0;  ///< m along the ray
+  std::size_t shape = 0;  ///< index into StaticScene::shapes()
+};
+
+/// The shapes a proximity query found: a subset of one broadphase bin's list of shape indices, as
+/// a mask over that list (bit k: the bin's k-th shape). Iterating visits the shape indices in
+/// increasing order. It points into the scene it came from, which must outlive it.
+class NearShapes {
  public:
-  static constexpr std::size_t kCapacity = 64;
+  constexpr NearShapes() = default;
+  constexpr NearShapes(const std::uint32_t* bin, std::uint64_t mask) : bin_(bin), mask_(mask) {}
 
-  constexpr SmallIndexSet() = default;
-  constexpr explicit SmallIndexSet(std::uint64_t bits) : bits_(bits) {}
+  [[nodiscard]] constexpr bool empty() const { return mask_ == 0; }
+  [[nodiscard]] constexpr std::size_t size() const { return static_cast<std::size_t>(std::popcount(mask_)); }
 
-  [[nodiscard]] constexpr bool empty() const { return bits_ == 0; }
-  [[nodiscard]] constexpr std::size_t size() const { return static_cast<std::size_t>(std::popcount(bits_)); }
-  [[nodiscard]] constexpr bool contains(std::size_t index) const {
-    return index < kCapacity && ((bits_ >> index) & 1U) != 0;
-  }
-  constexpr void insert(std::size_t index) { bits_ |= std::uint64_t{1} << index; }
-  [[nodiscard]] constexpr std::uint64_t bits() const { return bits_; }
-
-  friend constexpr SmallIndexSet operator|(SmallIndexSet a, SmallIndexSet b) { return SmallIndexSet(a.bits_ | b.bits_); }
-  friend constexpr bool operator==(SmallIndexSet, SmallIndexSet) = default;
-
-  /// Visits the members in increasing order.
+  /// Visits the shape indices in increasing order.
   class Iterator {
    public:
     using iterator_category = std::forward_iterator_tag;
@@ -180,8 +181,8 @@ class SmallIndexSet {
     using reference = std::size_t;
 
     constexpr Iterator() = default;
-    constexpr explicit Iterator(std::uint64_t rest) : rest_(rest) {}
-    constexpr std::size_t operator*() const { return static_cast<std::size_t>(std::countr_zero(rest_)); }
+    constexpr Iterator(const std::uint32_t* bin, std::uint64_t rest) : bin_(bin), rest_(rest) {}
+    constexpr std::size_t operator*() const { return bin_[std::countr_zero(rest_)]; }
     constexpr Iterator& operator++() {
       rest_ &= rest_ - 1;  // clear the lowest member
       return *this;
@@ -191,16 +192,18 @@ class SmallIndexSet {
       ++*this;
       return before;
     }
-    friend constexpr bool operator==(Iterator, Iterator) = default;
+    friend constexpr bool operator==(Iterator a, Iterator b) { return a.rest_ == b.rest_; }
 
    private:
+    const std::uint32_t* bin_ = nullptr;
     std::uint64_t rest_ = 0;
   };
-  [[nodiscard]] constexpr Iterator begin() const { return Iterator(bits_); }
-  [[nodiscard]] constexpr Iterator end() const { return Iterator(0); }
+  [[nodiscard]] constexpr Iterator begin() const { return {bin_, mask_}; }
+  [[nodiscard]] constexpr Iterator end() const { return {bin_, 0}; }
 
  private:
-  std::uint64_t bits_ = 0;
+  const std::uint32_t* bin_ = nullptr;
+  std::uint64_t mask_ = 0;
 };
 
 /// How many walls and obstacles a straight segment meets (see StaticScene::segment_crossings).
@@ -210,27 +213,24 @@ struct SegmentCrossings {
   friend constexpr bool operator==(SegmentCrossings, SegmentCrossings) = default;
 };
 
-/// The first static shape a ray enters.
-struct RayHit {
-  double distance = 0.0;  ///< m along the ray
-  std::size_t shape = 0;  ///< index into StaticScene::shapes()
-};
-
 /// The arena's walls and obstacles, prepared once for ray casts and proximity queries.
 class StaticScene {
  public:
-  /// At most this many walls plus obstacles (the reference arenas have at most 4 + 17).
-  static constexpr std::size_t kMaxShapes = SmallIndexSet::kCapacity;
   /// Side of a broadphase bin, m.
   static constexpr double kBinSize = 0.25;
   /// A bin lists every shape whose bounding rectangle comes within this distance of it, m, so that
   /// a query of this radius (less 1 nm, for rounding) or less needs one bin.
   static constexpr double kBinMargin = 0.15;
+  /// The largest radius `shapes_near` answers, m: the margin less 1 nm, so that rounding in centres
+  /// and extents can never lose a shape on a bin edge.
+  static constexpr double kMaxNearRadius = kBinMargin - 1e-9;
+  /// At most this many shapes may come within kBinMargin of one bin (NearShapes is one word).
+  static constexpr std::size_t kMaxShapesPerBin = 64;
   /// Clearance cells per bin side (a clearance cell is kBinSize / 5 = 0.05 m wide).
   static constexpr int kClearanceCellsPerBin = 5;
 
-  /// Fails (mcswarm::Error) if the arena has more than kMaxShapes shapes or a shape with a
-  /// non-positive or non-finite size.
+  /// Fails (mcswarm::Error) on a shape with a non-positive or non-finite size, or if more than
+  /// kMaxShapesPerBin shapes come within kBinMargin of one bin.
   explicit StaticScene(const Arena& arena);
 
   /// Walls first (in the arena's order), then obstacles (in generation order).
@@ -243,11 +243,12 @@ class StaticScene {
   /// link's obstacle attenuation. Exact; every shape is tested (after a bounding-rectangle check).
   [[nodiscard]] SegmentCrossings segment_crossings(Vec2 from, Vec2 to) const;
 
-  /// The shapes whose surface comes within `radius` of `point` (exact, not a bounding test).
-  /// Inline, so that the usual answer (nothing, from the clearance) costs the caller no call.
-  [[nodiscard]] SmallIndexSet shapes_near(Vec2 point, double radius) const {
-    MCSWARM_ASSERT(std::isfinite(point.x) && std::isfinite(point.y) && radius >= 0.0 && std::isfinite(radius),
-                   "proximity query needs a finite point and radius");
+  /// The shapes whose surface comes within `radius` (at most kMaxNearRadius) of `point` (exact,
+  /// not a bounding test). Inline, so that the usual answer (nothing, from the clearance) costs the
+  /// caller no call.
+  [[nodiscard]] NearShapes shapes_near(Vec2 point, double radius) const {
+    MCSWARM_ASSERT(std::isfinite(point.x) && std::isfinite(point.y) && radius >= 0.0 && radius <= kMaxNearRadius,
+                   "proximity query needs a finite point and a radius within the bin margin");
     if (radius < clearance(point)) return {};
     return shapes_near_exact(point, radius);
   }
@@ -261,25 +262,18 @@ class StaticScene {
     return clearance_[static_cast<std::size_t>(row * clearance_columns_ + column)];
   }
 
-  /// The first shape the ray enters within `max_range`, over the whole scene.
+  /// The first shape the ray enters within `max_range`, over the whole scene (on an exact tie, the
+  /// lowest index).
   [[nodiscard]] std::optional<RayHit> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range) const;
-  /// The same over `candidates` only (e.g. the result of one `shapes_near` reused for several rays).
-  /// Inline, so that a ray that misses every candidate's bounding rectangle costs the caller no call.
+  /// The same over `candidates` only (shape indices, e.g. the result of one `shapes_near` reused for
+  /// several rays). Inline, so that a ray that misses every candidate's bounding rectangle costs
+  /// the caller no call.
+  template <class ShapeIndices>
   [[nodiscard]] std::optional<RayHit> cast_ray(Vec2 origin, Vec2 unit_direction, double max_range,
-                                               SmallIndexSet candidates) const {
+                                               const ShapeIndices& candidates) const {
     std::optional<RayHit> first;
     double limit = max_range;
-    // A shape whose bounding rectangle is apart from the ray's cannot be hit: no exact cast needed.
-    const Bounds ray = ray_bounds(origin, unit_direction, max_range);
-    for (const std::size_t i : candidates) {
-      MCSWARM_ASSERT(i < shapes_.size(), "candidate shape index out of range");
-      if (apart(i, ray)) continue;
-      // Shrinking the limit keeps the nearest hit; on an exact tie the lower index stays.
-      if (const auto t = mcswarm::cast_ray(origin, unit_direction, limit, shapes_[i]); t && (!first || *t < first->distance)) {
-        first = RayHit{*t, i};
-        limit = *t;
-      }
-    }
+    cast_candidates(origin, unit_direction, ray_bounds(origin, unit_direction, max_range), candidates, limit, first);
     return first;
   }
 
@@ -311,10 +305,32 @@ class StaticScene {
     return query.lo.x > b.hi.x + kBoundsSlack || query.hi.x < b.lo.x - kBoundsSlack ||
            query.lo.y > b.hi.y + kBoundsSlack || query.hi.y < b.lo.y - kBoundsSlack;
   }
-  /// The candidates of the one bin containing `point` (clamped to the grid); the grid must not be empty.
-  [[nodiscard]] SmallIndexSet bin_at(Vec2 point) const;
+  /// Casts the ray (whose bounding rectangle is `ray`) at `candidates`, keeping in `first` the
+  /// nearest hit within `limit` so far (on an exact tie the lower index, in whatever order the
+  /// candidates come) and shrinking `limit` to it.
+  template <class ShapeIndices>
+  void cast_candidates(Vec2 origin, Vec2 unit_direction, const Bounds& ray, const ShapeIndices& candidates,
+                       double& limit, std::optional<RayHit>& first) const {
+    // A shape whose bounding rectangle is apart from the ray's cannot be hit: no exact cast needed.
+    for (const std::size_t i : candidates) {
+      MCSWARM_ASSERT(i < shapes_.size(), "candidate shape index out of range");
+      if (apart(i, ray)) continue;
+      const auto t = mcswarm::cast_ray(origin, unit_direction, limit, shapes_[i]);
+      if (t && (!first || *t < first->distance || (*t == first->distance && i < first->shape))) {
+        first = RayHit{*t, i};
+        limit = *t;
+      }
+    }
+  }
+  /// The shape indices bin `bin` lists (row-major bin index).
+  [[nodiscard]] std::span<const std::uint32_t> bin_shapes(std::size_t bin) const {
+    return std::span(bin_shapes_).subspan(bin_starts_[bin], bin_starts_[bin + 1] - bin_starts_[bin]);
+  }
+  /// The row-major index of the one bin containing `point` (clamped to the grid); the grid must not
+  /// be empty.
+  [[nodiscard]] std::size_t bin_at(Vec2 point) const;
   /// shapes_near after the clearance test.
-  [[nodiscard]] SmallIndexSet shapes_near_exact(Vec2 point, double radius) const;
+  [[nodiscard]] NearShapes shapes_near_exact(Vec2 point, double radius) const;
   /// The column (or row) of a coordinate in a grid of cells `1 / cells_per_metre` wide starting at
   /// `origin`, clamped to the grid's `count` columns (or rows).
   [[nodiscard]] static std::ptrdiff_t cell_index(double coordinate, double origin, double cells_per_metre,
@@ -328,8 +344,6 @@ class StaticScene {
   [[nodiscard]] static std::ptrdiff_t bin_index(double coordinate, double origin, std::ptrdiff_t count);
   /// The bins overlapping the rectangle [lo, hi], clamped to the grid (the grid must not be empty).
   [[nodiscard]] BinSpan bin_span(Vec2 lo, Vec2 hi) const;
-  /// Every shape whose bounding rectangle overlaps the rectangle [lo, hi], and possibly a few more.
-  [[nodiscard]] SmallIndexSet binned(Vec2 lo, Vec2 hi) const;
 
   std::vector<StaticShape> shapes_;
   std::size_t wall_count_ = 0;  ///< shapes_[0, wall_count_) are walls
@@ -337,7 +351,10 @@ class StaticScene {
   Vec2 grid_origin_;          ///< lower-left corner of bin (0, 0), m
   std::ptrdiff_t columns_ = 0;///< bins along x
   std::ptrdiff_t rows_ = 0;   ///< bins along y
-  std::vector<SmallIndexSet> bins_;  ///< row-major, rows_ * columns_
+  /// Row-major bins: bin b lists bin_shapes_[bin_starts_[b] .. bin_starts_[b + 1]), in increasing
+  /// shape index (rows_ * columns_ + 1 entries; empty in a scene without shapes).
+  std::vector<std::uint32_t> bin_starts_;
+  std::vector<std::uint32_t> bin_shapes_;
   /// Row-major clearance cells over the bins' area, kClearanceCellsPerBin^2 per bin (see
   /// clearance()); one infinite cell in a scene without shapes.
   std::vector<double> clearance_{std::numeric_limits<double>::infinity()};
