@@ -26,7 +26,7 @@ ExplorationMap half_explored_map() {
   RandomStream rng(kSeed, StreamKind::kController, 0);
   ExplorationMap map;
   for (int cx = 0; cx <= 30; ++cx)
-    for (int cy = 0; cy < kGridSize; ++cy) map.set({cx, cy}, rng.bernoulli(0.1) ? CellStatus::kOccupied : CellStatus::kFree);
+    for (int cy = 0; cy < kPaperGrid.size(); ++cy) map.set({cx, cy}, rng.bernoulli(0.1) ? CellStatus::kOccupied : CellStatus::kFree);
   return map;
 }
 
@@ -44,7 +44,7 @@ KnownRobots nine_others() {
 std::vector<CellIndex> query_cells(std::size_t count) {
   RandomStream rng(kSeed, StreamKind::kController, 2);
   std::vector<CellIndex> cells(count);
-  for (auto& c : cells) c = {static_cast<int>(1 + rng.below(kGridSize - 2)), static_cast<int>(1 + rng.below(kGridSize - 2))};
+  for (auto& c : cells) c = {static_cast<int>(1 + rng.below(static_cast<std::uint64_t>(kPaperGrid.size()) - 2)), static_cast<int>(1 + rng.below(static_cast<std::uint64_t>(kPaperGrid.size()) - 2))};
   return cells;
 }
 
@@ -60,7 +60,7 @@ void BM_ChooseTarget(benchmark::State& state) {
   for (auto _ : state) {
     const CellIndex goal = goals[i++ % goals.size()];
     const TargetChoice choice = choose_target(
-        {map, goal, {goal.cx - 1, goal.cy}, bad, others, {cell_centre(goal), 0.3}, 0, cohesion, settings});
+        {map, goal, {goal.cx - 1, goal.cy}, bad, others, {kPaperGrid.cell_centre(goal), 0.3}, 0, cohesion, settings});
     benchmark::DoNotOptimize(choice);
   }
   state.SetLabel(state.range(0) == 1 ? "path frontier distance (paper option)" : "Chebyshev frontier distance (reference)");
@@ -78,8 +78,8 @@ BENCHMARK(BM_FrontierDistance);
 void BM_FrontierDistanceListScan(benchmark::State& state) {
   const ExplorationMap map = half_explored_map();
   std::vector<CellIndex> frontiers;
-  for (int cx = 0; cx < kGridSize; ++cx)
-    for (int cy = 0; cy < kGridSize; ++cy)
+  for (int cx = 0; cx < kPaperGrid.size(); ++cx)
+    for (int cy = 0; cy < kPaperGrid.size(); ++cy)
       if (map.is_frontier({cx, cy})) frontiers.push_back({cx, cy});
   const auto cells = query_cells(1024);
   std::size_t i = 0;
@@ -113,7 +113,7 @@ ExplorerController explored_controller() {
   for (std::int64_t t = 1; t <= 2000; ++t) {
     Perception p;
     p.now = Tick(t);
-    p.pose = {cell_centre(robot.goal()), 0.0};
+    p.pose = {kPaperGrid.cell_centre(robot.goal()), 0.0};
     if (static_cast<std::size_t>(t) <= news.size()) p.received = &news[static_cast<std::size_t>(t) - 1];
     robot.step(p);
   }
@@ -133,10 +133,10 @@ void run_steps(benchmark::State& state, bool dwelling) {
     const std::uint64_t decisions_before = robot.counters().decisions;
     state.ResumeTiming();
     Perception p;
-    const Vec2 driving_position = cell_centre(robot.goal()) - Vec2{0.05, 0.0};
+    const Vec2 driving_position = kPaperGrid.cell_centre(robot.goal()) - Vec2{0.05, 0.0};
     for (int i = 0; i < kSteps; ++i) {
       p.now = Tick(3000 + i);
-      p.pose = dwelling ? Pose{cell_centre(robot.goal()), 0.2} : Pose{driving_position, 0.2};
+      p.pose = dwelling ? Pose{kPaperGrid.cell_centre(robot.goal()), 0.2} : Pose{driving_position, 0.2};
       p.criticality = i % 50 == 0 ? Criticality::kHi : Criticality::kLo;
       benchmark::DoNotOptimize(robot.step(p));
     }

@@ -30,9 +30,9 @@ struct ArenaOptions {
   std::string svg_path;
 };
 
-/// The explorer's map cell of a start position, "(cx, cy)".
-std::string start_cell(Vec2 position) {
-  const CellIndex cell = cell_of(position);
+/// The explorer's map cell of a start position in the arena, "(cx, cy)".
+std::string start_cell(const Arena& arena, Vec2 position) {
+  const CellIndex cell = MapGrid::for_half_extent(arena.half_extent).cell_of(position);
   return fmt::format("({}, {})", cell.cx, cell.cy);
 }
 
@@ -48,7 +48,7 @@ void print_text(const Arena& arena) {
   fmt::print("  {:<7} {:>10} {:>10} {:>10}  {}\n", "id", "x [m]", "y [m]", "yaw [deg]", "start cell");
   for (const auto& robot : arena.robots)
     fmt::print("  {:<7} {:>10.6f} {:>10.6f} {:>10}  {}\n", fmt::format("node{}", robot.id.value()), robot.position.x,
-               robot.position.y, robot.yaw_deg, start_cell(robot.position));
+               robot.position.y, robot.yaw_deg, start_cell(arena, robot.position));
 
   fmt::print("\nobstacles ({}):\n", arena.obstacles.size());
   fmt::print("  {:<8} {:<9} {:<11} {:>10} {:>10} {:>10}\n", "id", "shape", "size [m]", "x [m]", "y [m]", "yaw [deg]");

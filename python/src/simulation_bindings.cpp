@@ -212,8 +212,10 @@ poses, map(i) are read-only numpy views into its state; copy() branches it.)doc"
             const ExplorationMap* map =
                 s.simulation().state().controller->map(NodeId(static_cast<NodeId::rep_type>(index)));
             if (map == nullptr) throw py::value_error("the run's controller keeps no exploration map");
-            py::array view(py::dtype::of<std::uint8_t>(), {py::ssize_t{kGridSize}, py::ssize_t{kGridSize}},
-                           {py::ssize_t{kGridSize}, py::ssize_t{1}}, map->cells().data(), self);
+            if (!map->is_single_tile()) throw py::value_error("maps larger than 64 x 64 cells (the paper's is 61 x 61) have no zero-copy view");
+            const py::ssize_t side = map->grid().size();
+            py::array view(py::dtype::of<std::uint8_t>(), {side, side},
+                           {py::ssize_t{ExplorationMap::kTileSide}, py::ssize_t{1}}, map->single_tile_cells().data(), self);
             make_read_only(view);
             return view;
           },

@@ -62,7 +62,7 @@ TEST(CohesionWeight, MixedWindowLaw) {
 KnownRobots known_at(const std::vector<Vec2>& others) {
   KnownRobots known;
   for (std::size_t i = 0; i < others.size(); ++i) {
-    known.update({NodeId(static_cast<std::uint16_t>(i + 1)), cell_of(others[i]), cell_of(others[i])});
+    known.update({NodeId(static_cast<std::uint16_t>(i + 1)), kPaperGrid.cell_of(others[i]), kPaperGrid.cell_of(others[i])});
   }
   return known;
 }
@@ -77,7 +77,7 @@ std::vector<Vec2> ring(double radius) {
   std::vector<Vec2> others;
   for (int i = 0; i < 9; ++i) {
     const double a = 2.0 * 3.14159265358979 * i / 9.0;
-    others.push_back(cell_centre(cell_of({radius * std::cos(a), radius * std::sin(a)})));
+    others.push_back(kPaperGrid.cell_centre(kPaperGrid.cell_of({radius * std::cos(a), radius * std::sin(a)})));
   }
   return others;
 }
@@ -104,7 +104,7 @@ TEST(PredictiveCohesion, AppliesExactlyWhileThePredictionExceedsTheThreshold) {
     for (double radius = 0.2; radius < 4.0; radius += 0.1) {
       const std::vector<Vec2> others = ring(radius);
       std::vector<double> distances;
-      for (const Vec2 o : others) distances.push_back(std::sqrt(squared_norm(cell_centre(cell_of(o)) - self)));
+      for (const Vec2 o : others) distances.push_back(std::sqrt(squared_norm(kPaperGrid.cell_centre(kPaperGrid.cell_of(o)) - self)));
       const double miss = analysis::predicted_deadline_miss(distances, policy.link, policy.prediction);
       const std::optional<double> w = predictive_weight(policy, self, others);
       EXPECT_EQ(w.has_value(), miss > threshold) << "threshold " << threshold << ", radius " << radius << ", miss " << miss;

@@ -4,12 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdlib>
 #include <deque>
+#include <set>
+#include <utility>
 #include <vector>
 
+#include "mcswarm/core/error.hpp"
 #include "mcswarm/core/random.hpp"
 
 namespace mcswarm {
@@ -17,22 +21,53 @@ namespace {
 
 using S = CellStatus;
 
-TEST(CellOf, RoundsTenTimesThePositionAndOffsetsBy30) {
-  EXPECT_EQ(cell_of({0.0, 0.0}), (CellIndex{30, 30}));
-  // Seed 1's node0 starts at (-1.0405..., 0.9978...): lround(-10.405) + 30 = 20, lround(9.978) + 30 = 40.
-  EXPECT_EQ(cell_of({-1.04050363318781, 0.997845388932005}), (CellIndex{20, 40}));
-  // lround rounds halves away from zero: 10 * 0.25 = 2.5 -> 3, -2.5 -> -3.
-  EXPECT_EQ(cell_of({0.25, -0.25}), (CellIndex{33, 27}));
-  EXPECT_EQ(cell_of({0.0449, 0.0551}), (CellIndex{30, 31}));
-  EXPECT_EQ(cell_of({2.96, -2.96}), (CellIndex{60, 0}));
+// --- the grid
+
+TEST(MapGrid, ThePapersArenaHasTheReferences61By61Grid) {
+  const MapGrid grid = MapGrid::for_half_extent(3.0);
+  EXPECT_EQ(grid, kPaperGrid);
+  EXPECT_EQ(grid.size(), 61);
+  EXPECT_EQ(grid.offset(), 30);
+  EXPECT_EQ(grid.cell_count(), 3721U);
 }
 
-TEST(CellOf, OffTheGridIsInvalid) {
-  EXPECT_FALSE(cell_of({3.1, 0.0}).valid());   // cx = 61
-  EXPECT_FALSE(cell_of({0.0, -3.1}).valid());  // cy = -1
-  EXPECT_FALSE(cell_of({1.0e9, 0.0}).valid());
-  EXPECT_FALSE((CellIndex{-1, 5}).valid());
-  EXPECT_TRUE((CellIndex{60, 0}).valid());
+TEST(MapGrid, SizedFromTheArenaSoThatTheOuterRingStraddlesTheWalls) {
+  EXPECT_EQ(MapGrid::for_half_extent(30.0).size(), 601);
+  EXPECT_EQ(MapGrid::for_half_extent(2.7).offset(), 27);  // 10 * 2.7 = 27.000000000000004
+  EXPECT_EQ(MapGrid::for_half_extent(3.05).offset(), 31);
+  EXPECT_EQ(MapGrid::for_half_extent(15.01).offset(), 151);
+  EXPECT_EQ(MapGrid::for_half_extent(100.0).offset(), MapGrid::kMaxOffset);
+  for (const double bad : {0.0, -1.0, 100.1, std::nan("")}) EXPECT_THROW((void)MapGrid::for_half_extent(bad), Error) << bad;
+}
+
+TEST(MapGrid, ContainsAndLinearIndex) {
+  const MapGrid grid(40);
+  EXPECT_TRUE(grid.contains({0, 80}));
+  EXPECT_FALSE(grid.contains({81, 0}));
+  EXPECT_FALSE(grid.contains({-1, 5}));
+  EXPECT_EQ(grid.linear({2, 5}), 2u * 81u + 5u);
+}
+
+TEST(CellOf, RoundsTenTimesThePositionAndOffsetsBy30) {
+  const MapGrid grid = kPaperGrid;
+  EXPECT_EQ(grid.cell_of({0.0, 0.0}), (CellIndex{30, 30}));
+  // Seed 1's node0 starts at (-1.0405..., 0.9978...): lround(-10.405) + 30 = 20, lround(9.978) + 30 = 40.
+  EXPECT_EQ(grid.cell_of({-1.04050363318781, 0.997845388932005}), (CellIndex{20, 40}));
+  // lround rounds halves away from zero: 10 * 0.25 = 2.5 -> 3, -2.5 -> -3.
+  EXPECT_EQ(grid.cell_of({0.25, -0.25}), (CellIndex{33, 27}));
+  EXPECT_EQ(grid.cell_of({0.0449, 0.0551}), (CellIndex{30, 31}));
+  EXPECT_EQ(grid.cell_of({2.96, -2.96}), (CellIndex{60, 0}));
+  EXPECT_EQ(MapGrid(300).cell_of({2.96, -29.96}), (CellIndex{330, 0}));
+}
+
+TEST(CellOf, OffTheGridIsNotContained) {
+  const MapGrid grid = kPaperGrid;
+  EXPECT_FALSE(grid.contains(grid.cell_of({3.1, 0.0})));   // cx = 61
+  EXPECT_FALSE(grid.contains(grid.cell_of({0.0, -3.1})));  // cy = -1
+  EXPECT_FALSE(grid.contains(grid.cell_of({1.0e9, 0.0})));
+  EXPECT_FALSE(grid.contains({-1, 5}));
+  EXPECT_TRUE(grid.contains({60, 0}));
+  EXPECT_TRUE(MapGrid(31).contains(MapGrid(31).cell_of({3.1, 0.0})));  // a larger grid reaches 3.15 m
 }
 
 TEST(CellOf, IsLroundOfTenTimesThePosition) {
@@ -55,30 +90,36 @@ TEST(CellOf, IsLroundOfTenTimesThePosition) {
   }
   RandomStream random(stream_key(3, StreamKind::kNodePlacement, 0));
   for (int i = 0; i < 100000; ++i) positions.push_back(random.uniform(-3.2, 3.2));
-  for (const double p : positions) {
-    const int expected = static_cast<int>(std::lround(kCellsPerMetre * p)) + kGridOffset;
-    ASSERT_EQ(cell_of({p, -p}), (CellIndex{expected, static_cast<int>(std::lround(kCellsPerMetre * -p)) + kGridOffset}))
-        << p;
+  for (const MapGrid grid : {kPaperGrid, MapGrid(301)}) {
+    for (const double p : positions) {
+      const int expected = static_cast<int>(std::lround(kCellsPerMetre * p)) + grid.offset();
+      ASSERT_EQ(grid.cell_of({p, -p}),
+                (CellIndex{expected, static_cast<int>(std::lround(kCellsPerMetre * -p)) + grid.offset()}))
+          << p;
+    }
   }
 }
 
 TEST(CellCentre, IsTheDivisionBitForBit) {
   // The centres of grid cells come from a table the compiler filled; they must be the run-time
   // quotients exactly, and cells off the grid still get theirs.
-  for (int cx = -3; cx < kGridSize + 3; ++cx) {
-    for (const int cy : {-2, 0, 17, 60, 63}) {
-      volatile double divisor = kCellsPerMetre;  // volatile: divide at run time
-      const Vec2 expected{static_cast<double>(cx - kGridOffset) / divisor, static_cast<double>(cy - kGridOffset) / divisor};
-      ASSERT_EQ(cell_centre({cx, cy}), expected) << cx << ", " << cy;
+  for (const MapGrid grid : {kPaperGrid, MapGrid(0), MapGrid(301), MapGrid(MapGrid::kMaxOffset)}) {
+    for (int cx = -3; cx < grid.size() + 3; ++cx) {
+      for (const int cy : {-2, 0, 17, 60, 63, grid.size() - 1, grid.size()}) {
+        volatile double divisor = kCellsPerMetre;  // volatile: divide at run time
+        const Vec2 expected{static_cast<double>(cx - grid.offset()) / divisor,
+                            static_cast<double>(cy - grid.offset()) / divisor};
+        ASSERT_EQ(grid.cell_centre({cx, cy}), expected) << cx << ", " << cy << " offset " << grid.offset();
+      }
     }
   }
 }
 
 TEST(CellCentre, MultiplesOfATenthFromMinusThreeToThree) {
-  EXPECT_EQ(cell_centre({0, 0}), (Vec2{-3.0, -3.0}));
-  EXPECT_EQ(cell_centre({60, 60}), (Vec2{3.0, 3.0}));
-  EXPECT_EQ(cell_centre({31, 29}), (Vec2{0.1, -0.1}));
-  EXPECT_EQ((CellIndex{2, 5}).linear(), 2u * 61u + 5u);
+  EXPECT_EQ(kPaperGrid.cell_centre({0, 0}), (Vec2{-3.0, -3.0}));
+  EXPECT_EQ(kPaperGrid.cell_centre({60, 60}), (Vec2{3.0, 3.0}));
+  EXPECT_EQ(kPaperGrid.cell_centre({31, 29}), (Vec2{0.1, -0.1}));
+  EXPECT_EQ(kPaperGrid.linear({2, 5}), 2u * 61u + 5u);
 }
 
 TEST(SquaredDistanceLimit, ComparingSquaresIsComparingDistancesExactly) {
@@ -298,26 +339,27 @@ TEST(FrontierPathDistance, MayStartFromAnOccupiedCell) {
 /// Brute force: the smallest Chebyshev distance to any Frontier cell.
 double brute_frontier_distance(const ExplorationMap& map, CellIndex from) {
   double best = DBL_MAX;
-  for (int cx = 0; cx < kGridSize; ++cx)
-    for (int cy = 0; cy < kGridSize; ++cy)
+  for (int cx = 0; cx < map.grid().size(); ++cx)
+    for (int cy = 0; cy < map.grid().size(); ++cy)
       if (map.status({cx, cy}) == S::kFrontier) best = std::min(best, static_cast<double>(chebyshev_distance(from, {cx, cy})));
   return best;
 }
 
 /// Brute force: breadth-first search with a queue over cells that are not Occupied.
 double brute_path_distance(const ExplorationMap& map, CellIndex from) {
-  std::vector<int> dist(kCellCount, -1);
+  const MapGrid grid = map.grid();
+  std::vector<int> dist(grid.cell_count(), -1);
   std::deque<CellIndex> queue{from};
-  dist[from.linear()] = 0;
+  dist[grid.linear(from)] = 0;
   while (!queue.empty()) {
     const CellIndex c = queue.front();
     queue.pop_front();
-    if (map.status(c) == S::kFrontier) return dist[c.linear()];
+    if (map.status(c) == S::kFrontier) return dist[grid.linear(c)];
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         const CellIndex n{c.cx + dx, c.cy + dy};
-        if (!n.valid() || dist[n.linear()] >= 0 || map.status(n) == S::kOccupied) continue;
-        dist[n.linear()] = dist[c.linear()] + 1;
+        if (!grid.contains(n) || dist[grid.linear(n)] >= 0 || map.status(n) == S::kOccupied) continue;
+        dist[grid.linear(n)] = dist[grid.linear(c)] + 1;
         queue.push_back(n);
       }
     }
@@ -328,8 +370,8 @@ double brute_path_distance(const ExplorationMap& map, CellIndex from) {
 void expect_indexes_consistent(const ExplorationMap& map) {
   int frontiers = 0;
   int known = 0;
-  for (int cx = 0; cx < kGridSize; ++cx) {
-    for (int cy = 0; cy < kGridSize; ++cy) {
+  for (int cx = 0; cx < map.grid().size(); ++cx) {
+    for (int cy = 0; cy < map.grid().size(); ++cy) {
       frontiers += map.is_frontier({cx, cy}) ? 1 : 0;
       known += is_known(map.status({cx, cy})) ? 1 : 0;
     }
@@ -338,8 +380,16 @@ void expect_indexes_consistent(const ExplorationMap& map) {
   EXPECT_EQ(map.known_count(), known);
 }
 
-CellIndex random_cell(RandomStream& rng) {
-  return {static_cast<int>(rng.below(kGridSize)), static_cast<int>(rng.below(kGridSize))};
+CellIndex random_cell(RandomStream& rng, MapGrid grid = kPaperGrid) {
+  const auto size = static_cast<std::uint64_t>(grid.size());
+  return {static_cast<int>(rng.below(size)), static_cast<int>(rng.below(size))};
+}
+
+/// A cell within `spread` cells of `centre`, clamped to the grid: updates that cluster as a robot's
+/// do, also across the edges of the map's 64 x 64 tiles.
+CellIndex nearby_cell(RandomStream& rng, MapGrid grid, CellIndex centre, int spread) {
+  const auto offset = [&] { return static_cast<int>(rng.below(static_cast<std::uint64_t>(2 * spread + 1))) - spread; };
+  return {std::clamp(centre.cx + offset(), 0, grid.size() - 1), std::clamp(centre.cy + offset(), 0, grid.size() - 1)};
 }
 
 TEST(ExplorationMapLaws, IndexesAndDistancesAgreeWithBruteForceAfterRandomUpdates) {
@@ -364,7 +414,7 @@ TEST(ExplorationMapLaws, IndexesAndDistancesAgreeWithBruteForceAfterRandomUpdate
           const auto around = map.frontier_distances_around(from);
           for (std::size_t k = 0; k < kCandidateCount; ++k) {
             const CellIndex candidate = candidate_cell(from, k);
-            ASSERT_EQ(around[k], candidate.valid() ? map.frontier_distance(candidate) : DBL_MAX) << k;
+            ASSERT_EQ(around[k], map.grid().contains(candidate) ? map.frontier_distance(candidate) : DBL_MAX) << k;
           }
         }
       }
@@ -375,7 +425,8 @@ TEST(ExplorationMapLaws, IndexesAndDistancesAgreeWithBruteForceAfterRandomUpdate
 TEST(ExplorationMapLaws, TheChangeLogReplaysTheMap) {
   RandomStream rng(7, StreamKind::kController, 98);
   ExplorationMap map;
-  std::vector<S> replay(kCellCount, S::kUnknown);
+  const MapGrid grid = map.grid();
+  std::vector<S> replay(grid.cell_count(), S::kUnknown);
   for (int op = 0; op < 3000; ++op) {
     const CellIndex cell = random_cell(rng);
     const S value = rng.bernoulli(0.3) ? S::kOccupied : S::kFree;
@@ -385,16 +436,80 @@ TEST(ExplorationMapLaws, TheChangeLogReplaysTheMap) {
       map.merge(cell, value);
     for (const CellChange& change : map.changes()) {
       ASSERT_NE(change.before, change.after);
-      ASSERT_EQ(replay[change.cell.linear()], change.before);
-      replay[change.cell.linear()] = change.after;
+      ASSERT_EQ(replay[grid.linear(change.cell)], change.before);
+      replay[grid.linear(change.cell)] = change.after;
     }
     map.clear_changes();
   }
-  for (int cx = 0; cx < kGridSize; ++cx)
-    for (int cy = 0; cy < kGridSize; ++cy) {
+  for (int cx = 0; cx < grid.size(); ++cx)
+    for (int cy = 0; cy < grid.size(); ++cy) {
       const CellIndex cell{cx, cy};
-      ASSERT_EQ(replay[cell.linear()], map.status(cell));
+      ASSERT_EQ(replay[grid.linear(cell)], map.status(cell));
     }
+  std::vector<S> statuses(grid.cell_count());
+  map.copy_statuses(statuses);
+  EXPECT_EQ(statuses, replay);
+}
+
+TEST(ExplorationMapLaws, LargeMapsAgreeWithBruteForceAcrossTiles) {
+  // Maps of 2 x 2 and 5 x 5 tiles (81 and 301 cells a side), filled the way a robot fills them:
+  // clusters of updates around a few places, some of them on tile edges, the rest Unknown. Every
+  // index and every distance must be the brute-force one, also between tiles and far from any
+  // frontier, and the map stores only the tiles it touched.
+  for (const int offset : {40, 150}) {
+    const MapGrid grid(offset);
+    for (std::uint64_t trial = 0; trial < 3; ++trial) {
+      RandomStream rng(trial, StreamKind::kController, 90 + static_cast<std::uint64_t>(offset));
+      ExplorationMap map(grid);
+      EXPECT_EQ(map.tiles_in_use(), 0U);
+      const std::vector<CellIndex> places = {{63, 63}, {64, 10}, random_cell(rng, grid), random_cell(rng, grid)};
+      for (int op = 0; op < 1200; ++op) {
+        const CellIndex cell = nearby_cell(rng, grid, places[static_cast<std::size_t>(op) % places.size()], 6);
+        const S value = rng.bernoulli(0.25) ? S::kOccupied : S::kFree;
+        if (rng.bernoulli(0.5))
+          map.set(cell, value);
+        else
+          map.merge(cell, value);
+      }
+      expect_indexes_consistent(map);
+      // A tile is stored once a cell in it is no longer Unknown (cells never become Unknown again).
+      std::set<std::pair<int, int>> touched;
+      for (int cx = 0; cx < grid.size(); ++cx)
+        for (int cy = 0; cy < grid.size(); ++cy)
+          if (map.status({cx, cy}) != S::kUnknown)
+            touched.insert({cx / ExplorationMap::kTileSide, cy / ExplorationMap::kTileSide});
+      EXPECT_EQ(map.tiles_in_use(), touched.size());
+      if (offset == 150) {
+        EXPECT_LT(map.tiles_in_use(), 25U / 2);
+      }
+      for (int q = 0; q < 30; ++q) {
+        const CellIndex from = q % 2 == 0 ? random_cell(rng, grid) : nearby_cell(rng, grid, places[0], 12);
+        ASSERT_EQ(map.frontier_distance(from), brute_frontier_distance(map, from)) << from.cx << "," << from.cy;
+        ASSERT_EQ(map.frontier_path_distance(from), brute_path_distance(map, from)) << from.cx << "," << from.cy;
+        const auto around = map.frontier_distances_around(from);
+        for (std::size_t k = 0; k < kCandidateCount; ++k) {
+          const CellIndex candidate = candidate_cell(from, k);
+          ASSERT_EQ(around[k], grid.contains(candidate) ? map.frontier_distance(candidate) : DBL_MAX) << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(ExplorationMap, ACopyOwnsItsTiles) {
+  ExplorationMap map(MapGrid(100));
+  map.set({70, 70}, S::kFree);
+  ExplorationMap copy = map;
+  copy.set({10, 10}, S::kOccupied);
+  map.set({70, 71}, S::kOccupied);
+  EXPECT_EQ(copy.status({70, 70}), S::kFree);
+  EXPECT_EQ(copy.status({70, 71}), S::kFrontier);
+  EXPECT_EQ(map.status({10, 10}), S::kUnknown);
+  EXPECT_EQ(copy.known_count(), 2);
+  EXPECT_EQ(map.known_count(), 2);
+  copy = map;
+  EXPECT_EQ(copy.status({10, 10}), S::kUnknown);
+  EXPECT_EQ(copy.status({70, 71}), S::kOccupied);
 }
 
 TEST(ExplorationMapLaws, RemoteUpdatesNeverOverwriteLocalKnowledge) {

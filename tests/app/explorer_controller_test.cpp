@@ -28,7 +28,7 @@ struct Sent {
 
 std::vector<Sent> sent(const ControlOutput& out) {
   std::vector<Sent> result;
-  for (const OutgoingMessage& m : out.messages) result.push_back({m.buffer, decode(m.payload)});
+  for (const OutgoingMessage& m : out.messages) result.push_back({m.buffer, decode(m.payload, kPaperGrid)});
   return result;
 }
 
@@ -76,7 +76,7 @@ TEST_F(Explorer, StartsWithGoalAndPrevAtItsOwnCellAndWheelsStopped) {
   EXPECT_EQ(robot.stuck(), 0);
   EXPECT_EQ(robot.goal_stuck(), 0);
   EXPECT_TRUE(robot.known_robots().empty());
-  EXPECT_TRUE(robot.bad_cells().none());
+  EXPECT_TRUE(robot.bad_cells().empty());
   EXPECT_FALSE(robot.last_hi().has_value());
   EXPECT_EQ(robot.map().known_count(), 0);
 }
@@ -263,7 +263,7 @@ TEST_F(Explorer, TwoHundredAndFiftyTicksWithoutArrivalMarkTheGoalOccupiedAndFive
   EXPECT_EQ(robot.counters().very_stuck_events, 0u);
   messages = sent(robot.step(at(502, parked)));
   EXPECT_EQ(robot.counters().very_stuck_events, 1u);
-  EXPECT_TRUE(robot.bad_cells()[(CellIndex{30, 30}).linear()]);
+  EXPECT_TRUE(robot.bad_cells().contains({30, 30}));
   EXPECT_EQ(robot.map().status({30, 30}), S::kFree);  // blacklisted, not marked Occupied
   // Re-plan around the blacklisted (30, 30) from (0.03, 0): (30, 29) and (30, 31) score
   // 10 - 0.03 = 9.97 each, (29, 30) 9.87, (31, 29) 9.07, (31, 30) is Occupied: (30, 29) wins the tie.
@@ -277,7 +277,7 @@ TEST_F(Explorer, TwoHundredAndFiftyTicksWithoutArrivalMarkTheGoalOccupiedAndFive
   EXPECT_EQ(robot.counters().very_stuck_events, 1u);
   robot.step(at(751, parked));
   EXPECT_EQ(robot.counters().very_stuck_events, 2u);
-  EXPECT_TRUE(robot.bad_cells()[(CellIndex{30, 29}).linear()]);
+  EXPECT_TRUE(robot.bad_cells().contains({30, 29}));
   EXPECT_EQ(robot.counters().stuck_events, 1u);
 }
 
@@ -449,7 +449,7 @@ TEST_F(Explorer, UpToEightOccupiedCellsFromOneScan) {
   // Each estimate is 8 cm from the centre along its sensor's direction; count distinct cells.
   std::vector<CellIndex> cells;
   for (const auto& mount : spec.rangefinders) {
-    const CellIndex c = cell_of(Vec2{0.5, 0.5} + 0.08 * mount.direction);
+    const CellIndex c = kPaperGrid.cell_of(Vec2{0.5, 0.5} + 0.08 * mount.direction);
     if (std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
   }
   ASSERT_EQ(messages.size(), cells.size());

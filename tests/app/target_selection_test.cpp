@@ -185,7 +185,7 @@ TEST_F(TargetSelection, OffGridAndBlacklistedCandidatesScoreMinusDblMax) {
   goal = {0, 30};
   prev = goal;
   map.set(goal, S::kFree);
-  bad.set(CellIndex{1, 31}.linear());
+  bad.insert({1, 31});
   const TargetChoice choice = choose();
   for (std::size_t k : {0u, 1u, 2u, 8u}) EXPECT_EQ(choice.scores[k], -DBL_MAX) << "candidate " << k;
   EXPECT_GT(choice.scores[7], -DBL_MAX);
@@ -198,7 +198,7 @@ TEST_F(TargetSelection, NanCentroidMakesCandidateZeroWin) {
   for (std::size_t k = 0; k < 9; ++k) EXPECT_TRUE(std::isnan(choice.scores[k])) << "candidate " << k;
   EXPECT_EQ(choice.index, 0u);
   // Even when candidate 0 is blacklisted (-DBL_MAX is not less than NaN either) or off the grid.
-  bad.set(CellIndex{29, 29}.linear());
+  bad.insert({29, 29});
   choice = choose();
   EXPECT_EQ(choice.scores[0], -DBL_MAX);
   EXPECT_EQ(choice.index, 0u);
@@ -264,12 +264,27 @@ TEST(KnownRobots, KeepsOneEntryPerIdSortedAndOverwrites) {
   EXPECT_EQ(robots.find(NodeId(1)), nullptr);
 }
 
-TEST(KnownRobots, FailsBeyondItsCapacity) {
+TEST(KnownRobots, HoldsAsManyRobotsAsASwarmHas) {
   KnownRobots robots;
-  for (std::size_t i = 0; i < KnownRobots::kCapacity; ++i)
-    robots.update({NodeId(static_cast<std::uint16_t>(i)), {0, 0}, {0, 0}});
-  EXPECT_THROW(robots.update({NodeId(1000), {0, 0}, {0, 0}}), Error);
-  EXPECT_NO_THROW(robots.update({NodeId(3), {1, 1}, {1, 1}}));  // an update of a known one is fine
+  for (std::uint16_t i = 1024; i-- > 0;) robots.update({NodeId(i), {0, 0}, {0, 0}});  // heard in reverse order
+  ASSERT_EQ(robots.size(), 1024U);
+  for (std::uint16_t i = 0; i < 1024; ++i) ASSERT_EQ(robots.entries()[i].id, NodeId(i));
+  robots.update({NodeId(3), {1, 1}, {2, 2}});  // an update of a known one
+  EXPECT_EQ(robots.size(), 1024U);
+  EXPECT_EQ(robots.find(NodeId(3))->target, (CellIndex{2, 2}));
+}
+
+TEST(CellSet, InsertAndContains) {
+  CellSet set;
+  EXPECT_TRUE(set.empty());
+  EXPECT_FALSE(set.contains({3, 4}));
+  set.insert({300, 4});
+  set.insert({3, 4});
+  set.insert({3, 4});
+  EXPECT_EQ(set.size(), 2U);
+  EXPECT_TRUE(set.contains({3, 4}));
+  EXPECT_TRUE(set.contains({300, 4}));
+  EXPECT_FALSE(set.contains({4, 3}));
 }
 
 }  // namespace

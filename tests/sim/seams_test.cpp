@@ -168,7 +168,7 @@ TEST(ControllerSeam, TheDefaultControllerIsTheExplorer) {
   const Simulation simulation(short_run(1));
   EXPECT_NE(dynamic_cast<const ExplorerSwarm*>(simulation.state().controller.get()), nullptr);
   ASSERT_NE(simulation.state().controller->map(NodeId(3)), nullptr);
-  EXPECT_EQ(simulation.state().controller->target(NodeId(3)), cell_of(simulation.spec().arena.robots[3].position));
+  EXPECT_EQ(simulation.state().controller->target(NodeId(3)), simulation.spec().truth.grid().cell_of(simulation.spec().arena.robots[3].position));
 }
 
 TEST(Simulation, ACopyHasTheSameFutureAndDoesNotDisturbTheOriginal) {

@@ -9,6 +9,7 @@
 #include "mcswarm/app/target_selection.hpp"
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/radio/frame.hpp"
 
 namespace mcswarm {
 
@@ -26,10 +27,14 @@ std::optional<double> cohesion_weight(const CohesionPolicy& policy, const Cohesi
     }
     std::optional<double> operator()(const PredictiveCohesion& p) const {
       MCSWARM_ASSERT(context.known != nullptr, "the predictive policy needs the robots the robot knows of");
-      std::array<double, KnownRobots::kCapacity> distances{};
+      // Known robots are radio nodes of the run, so at most kMaxRadioNodes of them; only the first
+      // `peers` entries are written and read.
+      const std::span<const KnownRobot> known = context.known->entries();
+      MCSWARM_ASSERT(known.size() <= kMaxRadioNodes, "more known robots than radio nodes");
+      std::array<double, kMaxRadioNodes> distances;  // NOLINT(cppcoreguidelines-pro-type-member-init)
       std::size_t peers = 0;
-      for (const KnownRobot& other : context.known->entries()) {
-        distances[peers++] = std::sqrt(squared_norm(cell_centre(other.current) - context.pose.position));
+      for (const KnownRobot& other : known) {
+        distances[peers++] = std::sqrt(squared_norm(context.grid.cell_centre(other.current) - context.pose.position));
       }
       const double miss = analysis::predicted_deadline_miss(std::span<const double>(distances.data(), peers), p.link, p.prediction);
       if (miss > p.threshold) return p.coefficient;

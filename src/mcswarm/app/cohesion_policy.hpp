@@ -39,6 +39,7 @@
 #include <variant>
 
 #include "mcswarm/analysis/deadline_prediction.hpp"
+#include "mcswarm/app/exploration_map.hpp"
 #include "mcswarm/core/geometry.hpp"
 #include "mcswarm/core/ids.hpp"
 #include "mcswarm/core/tick.hpp"
@@ -60,6 +61,7 @@ struct CohesionContext {
   const MacCounters* mac_counters = nullptr;   ///< the MAC's counters; null only in unit tests without a MAC
   Pose pose{};                                 ///< the robot's pose now
   const KnownRobots* known = nullptr;          ///< what the robot knows of the others (never null in a run)
+  MapGrid grid = kPaperGrid;                   ///< the grid of the robot's map, on which `known` gives cells
 };
 
 /// A cohesion policy written outside the library. One instance serves every robot of a run (the

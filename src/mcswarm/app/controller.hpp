@@ -116,6 +116,7 @@ struct ControllerContext {
   const PiPuckSpec& robot;             ///< the robots' physical description (wheel speed limit, sensors)
   const MacProtocol& mac;              ///< node 0's MAC: the buffers every node has (`buffer_id(name)`)
   std::uint64_t seed;                  ///< the run's seed, for controllers that randomise (StreamKind::kController)
+  MapGrid map_grid = kPaperGrid;       ///< the grid of the arena's maps (MapGrid::for_half_extent(arena.half_extent))
 };
 
 /// Makes the controller of a run: how code outside the library (C++ or Python) plugs its own in.

@@ -12,19 +12,22 @@
 namespace mcswarm {
 
 ExplorerController::ExplorerController(NodeId self, Pose initial_pose, const ExplorerSettings& settings,
-                                       const CohesionPolicy& cohesion, const PiPuckSpec& spec, ExplorerBuffers buffers)
+                                       const CohesionPolicy& cohesion, const PiPuckSpec& spec, ExplorerBuffers buffers,
+                                       MapGrid grid)
     : self_(self),
       settings_(settings),
       cohesion_(cohesion),
       spec_(spec),
       buffers_(buffers),
-      goal_(cell_of(initial_pose.position)),
+      map_(grid),
+      goal_(grid.cell_of(initial_pose.position)),
       prev_(goal_) {
   validate(settings_);
   arrival_squared_limit_ = squared_distance_limit(settings_.arrival_radius);
-  if (!goal_.valid())
-    fail("explorer node{}: start position ({}, {}) m is outside the 61 x 61 map (+-3.05 m)", self.value(),
-         initial_pose.position.x, initial_pose.position.y);
+  if (!grid.contains(goal_))
+    fail("explorer node{}: start position ({}, {}) m is outside the {} x {} map (+-{} m)", self.value(),
+         initial_pose.position.x, initial_pose.position.y, grid.size(), grid.size(),
+         (grid.offset() + 0.5) / kCellsPerMetre);
 }
 
 void ExplorerController::step(const Perception& in, ControlOutput& out) {
@@ -37,13 +40,14 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   // 1. The mixed-criticality policy looks back at the last tick the MAC was in HI.
   if (in.criticality == Criticality::kHi) last_hi_ = now;
 
-  const CellIndex cur = cell_of(in.pose.position);
-  // Reachable with a config whose walls stand beyond the map (arena.half_extent > 3.05 m): bad
-  // input, not a broken invariant.
-  if (!cur.valid()) {
-    fail("explorer node{} at tick {}: the robot is at ({}, {}) m, outside the 61 x 61 map (+-3.05 m); an arena "
-         "whose walls stand beyond the map (arena.half_extent > 3.05) lets robots leave it",
-         self_.value(), now.count(), in.pose.position.x, in.pose.position.y);
+  const MapGrid grid = map_.grid();
+  const CellIndex cur = grid.cell_of(in.pose.position);
+  // The map covers the arena's walls, so only a perception from elsewhere (a test, another
+  // controller's arena) can put a robot off it: bad input, not a broken invariant.
+  if (!grid.contains(cur)) {
+    fail("explorer node{} at tick {}: the robot is at ({}, {}) m, outside its {} x {} map (+-{} m)", self_.value(),
+         now.count(), in.pose.position.x, in.pose.position.y, grid.size(), grid.size(),
+         (grid.offset() + 0.5) / kCellsPerMetre);
   }
 
   // 2. Obstacles seen by the rangefinders (most steps see none, and skip the call).
@@ -55,7 +59,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   //    own score is now -DBL_MAX), so the new goal is one of its neighbours; it is not marked Occupied.
   if (stuck_ == very_stuck_limit) {
     ++counters_.very_stuck_events;
-    bad_cells_.set(goal_.linear());
+    bad_cells_.insert(goal_);
     choose_new_goal(in);
     queue_position(out, now, cur);
     stuck_ = stuck_limit + 1;  // step 4 stays quiet; step 3 fires again after another wait
@@ -68,7 +72,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
       map_.set(goal_, CellStatus::kOccupied);
       queue_coverage(out, goal_, CellStatus::kOccupied);
     }
-    if (goal_ != prev_ && !bad_cells_[prev_.linear()])
+    if (goal_ != prev_ && !bad_cells_.contains(prev_))
       goal_ = prev_;
     else
       choose_new_goal(in);
@@ -79,7 +83,7 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
   //    re-plans and sends a Free message every tick, as the reference does.
   // The reference's euclidean_distance(goal centre, position) < arrival_radius, without the wait
   // for a square root on every step.
-  if (squared_norm(cell_centre(goal_) - in.pose.position) < arrival_squared_limit_) {
+  if (squared_norm(grid.cell_centre(goal_) - in.pose.position) < arrival_squared_limit_) {
     stuck_ = 0;
     if (clear) {
       map_.set(cur, CellStatus::kFree);
@@ -115,10 +119,10 @@ void ExplorerController::mark_occupied_from_ranges(const Perception& in, CellInd
     // leaving out the ~3.5 cm from the centre to the sensor, so the estimate falls short of the
     // surface; copied as is.
     const Vec2 hit = in.pose.position + range * rotated(spec_.rangefinders[i].direction, cos_sin_yaw->x, cos_sin_yaw->y);
-    const CellIndex hit_cell = cell_of(hit);
-    // Off the grid the reference would throw; with walls at +-3 m the estimate cannot get there
-    // (the grid reaches 3.05 m), so only an arena larger than the map could produce one.
-    if (!hit_cell.valid()) continue;
+    const CellIndex hit_cell = map_.grid().cell_of(hit);
+    // Off the grid the reference would throw; the grid reaches half a cell beyond the walls and the
+    // estimate falls short of the surface hit, so only an arena larger than the map could produce one.
+    if (!map_.grid().contains(hit_cell)) continue;
     if (map_.status(hit_cell) != CellStatus::kOccupied) {
       map_.set(hit_cell, CellStatus::kOccupied);
       queue_coverage(out, hit_cell, CellStatus::kOccupied);
@@ -135,18 +139,19 @@ void ExplorerController::choose_new_goal(const Perception& in) {
                                                                      .last_hi = last_hi_,
                                                                      .mac_counters = in.mac_counters,
                                                                      .pose = in.pose,
-                                                                     .known = &known_});
+                                                                     .known = &known_,
+                                                                     .grid = map_.grid()});
   const TargetChoice& choice = last_choice_.emplace(
       choose_target({map_, goal_, prev_, bad_cells_, known_, in.pose, goal_stuck_, cohesion, settings_}));
   ++counters_.decisions;
   goal_stuck_ = choice.index == kGoalCandidate ? goal_stuck_ + 1 : 0;
   // In the degenerate cases (target_selection.hpp) the winner can be off the grid, where the
   // reference would throw; the robot keeps its goal instead, i.e. stays where it is.
-  if (choice.cell.valid()) goal_ = choice.cell;
+  if (map_.grid().contains(choice.cell)) goal_ = choice.cell;
 }
 
 void ExplorerController::receive(const Payload& payload, Tick now) {
-  const DecodedMessage message = decode(payload);
+  const DecodedMessage message = decode(payload, map_.grid());
   if (const auto* error = std::get_if<DecodeError>(&message))
     fail("explorer node{}: received a payload it cannot decode at tick {}: {}", self_.value(), now.count(),
          to_string(*error));
@@ -163,7 +168,8 @@ void ExplorerController::receive(const Payload& payload, Tick now) {
 }
 
 WheelCommand ExplorerController::steer(const Pose& pose) const {
-  const Vec2 to_goal = cell_centre(goal_) - pose.position;
+  const Vec2 goal_centre = map_.grid().cell_centre(goal_);
+  const Vec2 to_goal = goal_centre - pose.position;
   double error = wrap_angle(pose.yaw - angle_of(to_goal));
   if (std::isnan(error)) error = 0.0;
   const double horizon = settings_.steering_horizon;
@@ -176,7 +182,7 @@ WheelCommand ExplorerController::steer(const Pose& pose) const {
     // error and zero when the goal is behind. It only ever limits the speed while dwelling. (Only
     // worked out here: a robot spinning on the spot does not need its cosine.)
     const double forward = std::fabs(error) < std::numbers::pi / 2
-                               ? dmath::sincos(error).cos * euclidean_distance(cell_centre(goal_), pose.position) / horizon
+                               ? dmath::sincos(error).cos * euclidean_distance(goal_centre, pose.position) / horizon
                                : 0.0;
     const double linear = std::min(forward, cap - std::fabs(turn));
     wheels = {linear + turn, linear - turn};

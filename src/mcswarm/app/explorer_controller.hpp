@@ -10,8 +10,9 @@
 // The controller sees nothing but its Perception (app/controller.hpp): the tick, the true pose, the
 // eight rangefinder readings, at most one received message and the MAC's current criticality and
 // counters. It returns the wheel command and the messages to queue, tagged with the MAC buffer they
-// go to; it never touches the world, the radio or another robot. Everything it holds is fixed-size,
-// so a step never allocates. ExplorerSwarm (explorer_swarm.hpp) runs one per robot as the swarm's
+// go to; it never touches the world, the radio or another robot. A step allocates only when the
+// robot first hears of another robot, first writes into a 64 x 64 tile of its map or blacklists a
+// cell, each a bounded number of times per run. ExplorerSwarm (explorer_swarm.hpp) runs one per robot as the swarm's
 // controller.
 //
 // One control step, in the reference's order (`step`), after clearing the map's change log (so that
@@ -70,9 +71,10 @@ struct ExplorerCounters {
 
 class ExplorerController {
  public:
-  /// Starts with goal = previous cell = the cell of `initial_pose`, which must be on the grid.
+  /// Starts with an empty map over `grid` (the arena's: MapGrid::for_half_extent) and goal = previous
+  /// cell = the cell of `initial_pose`, which must be on the grid.
   ExplorerController(NodeId self, Pose initial_pose, const ExplorerSettings& settings, const CohesionPolicy& cohesion,
-                     const PiPuckSpec& spec, ExplorerBuffers buffers = {});
+                     const PiPuckSpec& spec, ExplorerBuffers buffers = {}, MapGrid grid = kPaperGrid);
 
   /// One control step (see the header comment for its seven parts), written into `out`, whose
   /// earlier messages are dropped.

@@ -22,7 +22,7 @@ ExplorerSwarm::ExplorerSwarm(const ControllerContext& context, const ExplorerSet
                                 .coverage = explorer_buffer(context.mac, "coverage")};
   explorers_.reserve(context.robots.size());
   for (const RobotStart& start : context.robots)
-    explorers_.emplace_back(start.id, start.pose(), settings, cohesion, context.robot, buffers);
+    explorers_.emplace_back(start.id, start.pose(), settings, cohesion, context.robot, buffers, context.map_grid);
 }
 
 void ExplorerSwarm::step(std::span<const Perception> perceptions, std::span<ControlOutput> outputs) {

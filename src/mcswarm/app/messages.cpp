@@ -1,14 +1,17 @@
 #include "mcswarm/app/messages.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <limits>
 
 #include "mcswarm/core/assert.hpp"
 
 namespace mcswarm {
 namespace {
 
-constexpr std::uint8_t kPositionSize = 15;
-constexpr std::uint8_t kCoverageSize = 4;
+constexpr std::uint8_t kPositionSize = 16;
+constexpr std::uint8_t kCoverageSize = 6;
+constexpr int kExpiryBytes = 5;
 
 /// Appends little-endian bytes to a payload.
 class Writer {
@@ -21,14 +24,16 @@ class Writer {
   void put_u16(std::uint16_t value) {
     for (int i = 0; i < 2; ++i) put(static_cast<std::uint8_t>(value >> (8 * i)));
   }
-  void put_i64(std::int64_t value) {
-    const auto bits = static_cast<std::uint64_t>(value);
-    for (int i = 0; i < 8; ++i) put(static_cast<std::uint8_t>(bits >> (8 * i)));
+  void put_expiry(Tick expiry) {
+    MCSWARM_ASSERT(expiry.count() >= 0, "encoding a negative expiry");
+    const auto bits = static_cast<std::uint64_t>(std::min(expiry.count(), kNeverExpiresOnTheWire));
+    for (int i = 0; i < kExpiryBytes; ++i) put(static_cast<std::uint8_t>(bits >> (8 * i)));
   }
   void put_cell(CellIndex cell) {
-    MCSWARM_ASSERT(cell.valid(), "encoding a cell outside the grid");
-    put(static_cast<std::uint8_t>(cell.cx));
-    put(static_cast<std::uint8_t>(cell.cy));
+    MCSWARM_ASSERT(cell.cx >= 0 && cell.cx <= 0xFFFF && cell.cy >= 0 && cell.cy <= 0xFFFF,
+                   "encoding a cell index beyond 16 bits");
+    put_u16(static_cast<std::uint16_t>(cell.cx));
+    put_u16(static_cast<std::uint16_t>(cell.cy));
   }
   [[nodiscard]] Payload payload() const { return payload_; }
 
@@ -46,14 +51,15 @@ class Reader {
     for (int i = 0; i < 2; ++i) value = static_cast<std::uint16_t>(value | (get() << (8 * i)));
     return value;
   }
-  std::int64_t get_i64() {
+  Tick get_expiry() {
     std::uint64_t bits = 0;
-    for (int i = 0; i < 8; ++i) bits |= static_cast<std::uint64_t>(get()) << (8 * i);
-    return static_cast<std::int64_t>(bits);
+    for (int i = 0; i < kExpiryBytes; ++i) bits |= static_cast<std::uint64_t>(get()) << (8 * i);
+    const auto expiry = static_cast<std::int64_t>(bits);
+    return Tick(expiry == kNeverExpiresOnTheWire ? std::numeric_limits<std::int64_t>::max() : expiry);
   }
   CellIndex get_cell() {
-    const int cx = get();
-    const int cy = get();
+    const int cx = get_u16();
+    const int cy = get_u16();
     return {cx, cy};
   }
 
@@ -69,7 +75,7 @@ std::string_view to_string(DecodeError error) {
     case DecodeError::kEmpty: return "empty payload";
     case DecodeError::kUnknownKind: return "unknown message kind";
     case DecodeError::kWrongSize: return "payload size does not match the message kind";
-    case DecodeError::kCellOffGrid: return "cell outside the 61 x 61 grid";
+    case DecodeError::kCellOffGrid: return "cell outside the map's grid";
     case DecodeError::kInvalidStatus: return "coverage status is neither Free nor Occupied";
   }
   return "unknown decode error";
@@ -78,7 +84,7 @@ std::string_view to_string(DecodeError error) {
 Payload encode(const PositionMessage& message) {
   Writer writer(MessageKind::kPosition);
   writer.put_u16(message.sender.value());
-  writer.put_i64(message.expiry.count());
+  writer.put_expiry(message.expiry);
   writer.put_cell(message.current);
   writer.put_cell(message.target);
   return writer.payload();
@@ -92,7 +98,7 @@ Payload encode(const CoverageMessage& message) {
   return writer.payload();
 }
 
-DecodedMessage decode(const Payload& payload) {
+DecodedMessage decode(const Payload& payload, MapGrid grid) {
   if (payload.empty()) return DecodeError::kEmpty;
   Reader reader(payload);
   switch (static_cast<MessageKind>(payload.bytes[0])) {
@@ -100,10 +106,10 @@ DecodedMessage decode(const Payload& payload) {
       if (payload.size != kPositionSize) return DecodeError::kWrongSize;
       PositionMessage message;
       message.sender = NodeId(reader.get_u16());
-      message.expiry = Tick(reader.get_i64());
+      message.expiry = reader.get_expiry();
       message.current = reader.get_cell();
       message.target = reader.get_cell();
-      if (!message.current.valid() || !message.target.valid()) return DecodeError::kCellOffGrid;
+      if (!grid.contains(message.current) || !grid.contains(message.target)) return DecodeError::kCellOffGrid;
       return message;
     }
     case MessageKind::kCoverage: {
@@ -111,7 +117,7 @@ DecodedMessage decode(const Payload& payload) {
       CoverageMessage message;
       message.cell = reader.get_cell();
       const std::uint8_t status = reader.get();
-      if (!message.cell.valid()) return DecodeError::kCellOffGrid;
+      if (!grid.contains(message.cell)) return DecodeError::kCellOffGrid;
       if (status != static_cast<std::uint8_t>(CellStatus::kFree) &&
           status != static_cast<std::uint8_t>(CellStatus::kOccupied))
         return DecodeError::kInvalidStatus;

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "mcswarm/core/assert.hpp"
-#include "mcswarm/core/error.hpp"
 
 namespace mcswarm {
 namespace {
@@ -14,29 +13,50 @@ constexpr bool is_diagonal(std::size_t k) { return k % 2 == 0 && k != kGoalCandi
 
 }  // namespace
 
+namespace {
+constexpr bool cell_order(CellIndex a, CellIndex b) { return a.cx != b.cx ? a.cx < b.cx : a.cy < b.cy; }
+}  // namespace
+
+void CellSet::insert(CellIndex cell) {
+  const auto at = std::lower_bound(cells_.begin(), cells_.end(), cell, cell_order);
+  if (at == cells_.end() || *at != cell) cells_.insert(at, cell);
+}
+
+bool CellSet::contains(CellIndex cell) const {
+  if (cells_.empty()) return false;  // the usual case: nothing given up on
+  return std::binary_search(cells_.begin(), cells_.end(), cell, cell_order);
+}
+
+std::size_t KnownRobots::position_of(NodeId id) const {
+  // A plain binary search: std::lower_bound's iterator arithmetic cost more than the search here.
+  std::size_t lo = 0;
+  std::size_t hi = entries_.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (entries_[mid].id < id) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
 void KnownRobots::update(const KnownRobot& robot) {
-  auto* const begin = entries_.begin();
-  auto* const end = begin + count_;
-  auto* const at = std::lower_bound(begin, end, robot.id, [](const KnownRobot& r, NodeId id) { return r.id < id; });
-  if (at != end && at->id == robot.id) {
-    *at = robot;
+  const std::size_t at = position_of(robot.id);
+  if (at < entries_.size() && entries_[at].id == robot.id) {
+    entries_[at] = robot;
     return;
   }
-  if (count_ == kCapacity) fail("an explorer can keep track of at most {} other robots", kCapacity);
-  std::move_backward(at, end, end + 1);
-  *at = robot;
-  ++count_;
+  entries_.insert(entries_.begin() + static_cast<std::ptrdiff_t>(at), robot);
 }
 
 const KnownRobot* KnownRobots::find(NodeId id) const {
-  for (const auto& robot : entries())
-    if (robot.id == id) return &robot;
-  return nullptr;
+  const std::size_t at = position_of(id);
+  return at < entries_.size() && entries_[at].id == id ? &entries_[at] : nullptr;
 }
 
 TargetChoice choose_target(const TargetInputs& in) {
   const ExplorerSettings& s = in.settings;
-  MCSWARM_ASSERT(in.goal.valid(), "the neighbourhood centre must be on the grid");
+  const MapGrid grid = in.map.grid();
+  MCSWARM_ASSERT(grid.contains(in.goal), "the neighbourhood centre must be on the grid");
   const std::span<const KnownRobot> others = in.others.entries();
 
   // The centroid of the other robots. With nobody known it is 0/0 = NaN, which the reference lets
@@ -47,7 +67,7 @@ TargetChoice choose_target(const TargetInputs& in) {
   if (cohesion_on) {
     Vec2 sum;
     for (const auto& robot : others)
-      sum += cell_centre(s.centroid == CentroidSource::kTargets ? robot.target : robot.current);
+      sum += grid.cell_centre(s.centroid == CentroidSource::kTargets ? robot.target : robot.current);
     const auto count = static_cast<double>(others.size());
     centroid = {sum.x / count, sum.y / count};
   }
@@ -55,11 +75,21 @@ TargetChoice choose_target(const TargetInputs& in) {
 
   // Only robots whose target is within reach of the separation table from some candidate matter;
   // the candidates are at most one cell from the goal. Skipping the rest keeps the summation order.
-  std::array<std::uint8_t, KnownRobots::kCapacity> near;  // indices into `others`; the first near_count are set
+  // Their indices are kept for up to kNearRobots of them; should more be near (hundreds of robots
+  // heading for the same 15 x 15 cells), every robot is visited instead, which adds the same terms
+  // in the same order (the others are too far to add any).
+  constexpr std::size_t kNearRobots = 256;
+  std::array<std::uint16_t, kNearRobots> near;  // indices into `others`; the first near_count are set
   std::size_t near_count = 0;
-  for (std::size_t r = 0; r < others.size(); ++r)
-    if (chebyshev_distance(in.goal, others[r].target) <= static_cast<int>(s.separation.size()))
-      near[near_count++] = static_cast<std::uint8_t>(r);
+  bool all_near_kept = true;
+  for (std::size_t r = 0; r < others.size(); ++r) {
+    if (chebyshev_distance(in.goal, others[r].target) > static_cast<int>(s.separation.size())) continue;
+    if (near_count == kNearRobots) {
+      all_near_kept = false;
+      break;
+    }
+    near[near_count++] = static_cast<std::uint16_t>(r);
+  }
 
   std::array<double, kCandidateCount> chebyshev_frontier{};
   if (s.frontier_distance == FrontierDistance::kChebyshev) chebyshev_frontier = in.map.frontier_distances_around(in.goal);
@@ -67,7 +97,7 @@ TargetChoice choose_target(const TargetInputs& in) {
   TargetChoice choice;
   for (std::size_t k = 0; k < kCandidateCount; ++k) {
     const CellIndex cell = candidate_cell(in.goal, k);
-    if (!cell.valid() || in.bad_cells[cell.linear()]) {
+    if (!grid.contains(cell) || in.bad_cells.contains(cell)) {
       choice.scores[k] = -DBL_MAX;
       continue;
     }
@@ -80,11 +110,16 @@ TargetChoice choose_target(const TargetInputs& in) {
       case CellStatus::kFree: break;
       case CellStatus::kOccupied: score -= s.occupied_penalty; break;
     }
-    for (std::size_t r = 0; r < near_count; ++r) {
-      const auto d = static_cast<std::size_t>(chebyshev_distance(cell, others[near[r]].target));
+    const auto separate_from = [&](const KnownRobot& other) {
+      const auto d = static_cast<std::size_t>(chebyshev_distance(cell, other.target));
       if (d < s.separation.size()) score -= s.separation[d];
+    };
+    if (all_near_kept) {
+      for (std::size_t r = 0; r < near_count; ++r) separate_from(others[near[r]]);
+    } else {
+      for (const KnownRobot& other : others) separate_from(other);
     }
-    const Vec2 centre = cell_centre(cell);
+    const Vec2 centre = grid.cell_centre(cell);
     if (cohesion_on) {
       const double d = euclidean_distance(centre, centroid);
       score -= *in.cohesion * d * d * d;

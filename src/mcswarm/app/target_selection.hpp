@@ -28,10 +28,10 @@
 #pragma once
 
 #include <array>
-#include <bitset>
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "mcswarm/app/exploration_map.hpp"
 #include "mcswarm/app/explorer_settings.hpp"
@@ -40,8 +40,18 @@
 
 namespace mcswarm {
 
-/// Cells a robot has given up on, by linear index. Never shared, never cleared.
-using CellSet = std::bitset<kCellCount>;
+/// Cells a robot has given up on. Never shared, never cleared, and few (a robot blacklists a cell
+/// after 5 s of not reaching it), so a sorted list rather than a bit per cell of a large map.
+class CellSet {
+ public:
+  void insert(CellIndex cell);
+  [[nodiscard]] bool contains(CellIndex cell) const;
+  [[nodiscard]] std::size_t size() const { return cells_.size(); }
+  [[nodiscard]] bool empty() const { return cells_.empty(); }
+
+ private:
+  std::vector<CellIndex> cells_;  ///< sorted by (cx, cy)
+};
 
 /// What a robot last heard from another robot's position message.
 struct KnownRobot {
@@ -52,28 +62,29 @@ struct KnownRobot {
 };
 
 /// The other robots a robot has heard of, sorted by id, one entry each, never aged out (the
-/// reference's nodeData). Fixed capacity so that updates never allocate.
+/// reference's nodeData). It grows by one entry the first time a robot is heard of (so its memory
+/// follows what the robot has heard, not the swarm's size); updates of known robots never allocate.
 class KnownRobots {
  public:
-  static constexpr std::size_t kCapacity = 64;
-
-  /// Records (or overwrites) what `id` last said. Fails if more than kCapacity robots are heard of.
+  /// Records (or overwrites) what `id` last said.
   void update(const KnownRobot& robot);
-  [[nodiscard]] std::span<const KnownRobot> entries() const { return {entries_.data(), count_}; }
-  [[nodiscard]] std::size_t size() const { return count_; }
-  [[nodiscard]] bool empty() const { return count_ == 0; }
+  [[nodiscard]] std::span<const KnownRobot> entries() const { return entries_; }
+  [[nodiscard]] std::size_t size() const { return entries_.size(); }
+  [[nodiscard]] bool empty() const { return entries_.empty(); }
   /// The entry for `id`, if any.
   [[nodiscard]] const KnownRobot* find(NodeId id) const;
 
  private:
-  std::array<KnownRobot, kCapacity> entries_{};
-  std::size_t count_ = 0;
+  /// Where `id` is or would go in entries_.
+  [[nodiscard]] std::size_t position_of(NodeId id) const;
+
+  std::vector<KnownRobot> entries_;
 };
 
 /// Everything a decision depends on.
 struct TargetInputs {
   const ExplorationMap& map;
-  CellIndex goal;            ///< centre of the neighbourhood (must be valid)
+  CellIndex goal;            ///< centre of the neighbourhood (must be on the map's grid)
   CellIndex prev;            ///< the previous cell
   const CellSet& bad_cells;  ///< blacklisted cells
   const KnownRobots& others;

@@ -47,13 +47,14 @@ std::string map_svg(const Arena& arena, const ExplorationMap& map, std::span<con
 
   canvas.begin_group("map cells", "cells");
   const double cell = 1.0 / kCellsPerMetre;
-  for (int cx = 0; cx < kGridSize; ++cx) {
-    for (int cy = 0; cy < kGridSize; ++cy) {
+  const MapGrid grid = map.grid();
+  for (int cx = 0; cx < grid.size(); ++cx) {
+    for (int cy = 0; cy < grid.size(); ++cy) {
       const CellIndex index{cx, cy};
       SvgStyle style;
       style.fill = cell_colour(map.status(index));
       style.stroke = "none";
-      canvas.rect(cell_centre(index), {cell, cell}, 0.0, style);
+      canvas.rect(grid.cell_centre(index), {cell, cell}, 0.0, style);
     }
   }
   canvas.end_group();
@@ -79,8 +80,9 @@ std::string map_svg(const Arena& arena, const ExplorationMap& map, std::span<con
 void write_map_csv(const std::filesystem::path& path, const ExplorationMap& map) {
   fmt::memory_buffer text;
   fmt::format_to(std::back_inserter(text), "cx,cy,status\n");
-  for (int cx = 0; cx < kGridSize; ++cx) {
-    for (int cy = 0; cy < kGridSize; ++cy) fmt::format_to(std::back_inserter(text), "{},{},{}\n", cx, cy, to_string(map.status({cx, cy})));
+  for (int cx = 0; cx < map.grid().size(); ++cx) {
+    for (int cy = 0; cy < map.grid().size(); ++cy)
+      fmt::format_to(std::back_inserter(text), "{},{},{}\n", cx, cy, to_string(map.status({cx, cy})));
   }
   write_file_atomically(path, {text.data(), text.size()}, "map file");
 }

@@ -29,7 +29,7 @@ void validate_settings(const SimulationSettings& settings, std::size_t robot_cou
 
 std::unique_ptr<SwarmController> make_controller(const SimulationSpec& spec, const MacProtocol& mac) {
   const ControllerContext context{.robots = spec.arena.robots, .robot = spec.settings.robot, .mac = mac,
-                                  .seed = spec.settings.seed};
+                                  .seed = spec.settings.seed, .map_grid = spec.truth.grid()};
   if (spec.settings.controller == nullptr) {
     return std::make_unique<ExplorerSwarm>(
         context, spec.settings.explorer,

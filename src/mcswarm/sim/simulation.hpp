@@ -5,7 +5,9 @@
 // clock, bodies, wheel commands, MACs, the swarm's controller, the medium and its link channel,
 // metrics). `step` advances the state by one 10 ms tick in the reference's order
 // (docs/architecture.md), and is written as exactly that list of phases. Nothing allocates per tick
-// once the state is built (MAC queues reaching a new high-water mark excepted).
+// once the state is built, except when something reaches a new high-water mark: MAC queues, the
+// scratch buffers of the physics and the rangefinders, a controller's list of known robots or map
+// tiles (each bounded by the number of robots or cells).
 //
 // After `step` returns, the state holds that tick's data for anyone who looks (observers, traces,
 // the radio experiment): the frames offered (`outgoing`), what each radio received (`received`),

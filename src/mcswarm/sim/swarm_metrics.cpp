@@ -5,8 +5,10 @@
 namespace mcswarm {
 
 void SwarmMetrics::absorb(std::span<const CellChange> changes) {
+  const MapGrid grid = truth_->grid();
   for (const CellChange& change : changes) {
-    const std::size_t cell = change.cell.linear();
+    MCSWARM_ASSERT(grid.contains(change.cell), "a map change outside the arena's grid");
+    const std::size_t cell = grid.linear(change.cell);
     const bool truly_free = !truth_->blocked(change.cell);
     if (change.before == CellStatus::kFree) {
       MCSWARM_ASSERT(free_marks_[cell] > 0, "a Free mark was removed that was never counted");
@@ -24,14 +26,14 @@ SecondSample SwarmMetrics::sample(Tick now, const SwarmController& controller, s
   SecondSample s;
   s.time_s = now.seconds();
   std::uint64_t known = 0;
-  std::size_t mapped = 0;
+  std::uint64_t cells = 0;
   for (const MacProtocol& mac : macs) {
     if (const ExplorationMap* map = controller.map(mac.id())) {
       known += static_cast<std::uint64_t>(map->known_count());
-      ++mapped;
+      cells += map->grid().cell_count();
     }
   }
-  s.coverage = mapped == 0 ? 0.0 : static_cast<double>(known) / static_cast<double>(mapped * kCellCount);
+  s.coverage = cells == 0 ? 0.0 : static_cast<double>(known) / static_cast<double>(cells);
   s.coverage_union = static_cast<double>(union_free_) / static_cast<double>(truth_->free_cell_count());
   std::size_t in_hi = 0;
   for (const auto& mac : macs) {

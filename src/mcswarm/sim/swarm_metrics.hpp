@@ -7,7 +7,6 @@
 // and no map is ever scanned whole.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -23,13 +22,14 @@ namespace mcswarm {
 
 class SwarmMetrics {
  public:
-  explicit SwarmMetrics(const GroundTruth& truth) : truth_(&truth) {}
+  explicit SwarmMetrics(const GroundTruth& truth) : truth_(&truth), free_marks_(truth.grid().cell_count(), 0) {}
 
-  /// Takes in one robot's map changes since its log was last cleared.
+  /// Takes in one robot's map changes since its log was last cleared (cells on the truth's grid).
   void absorb(std::span<const CellChange> changes);
 
   /// The sample at tick `now` (to be called before the control steps of that tick). Coverage is
-  /// the mean over the robots whose controller keeps a map (0 if none does).
+  /// the known fraction over the cells of the robots whose controller keeps a map (the mean of the
+  /// maps' known fractions, as they all have the arena's grid; 0 if none keeps a map).
   [[nodiscard]] SecondSample sample(Tick now, const SwarmController& controller, std::span<const MacProtocol> macs) const;
 
   /// Truly free cells that at least one robot has marked Free.
@@ -39,7 +39,7 @@ class SwarmMetrics {
 
  private:
   const GroundTruth* truth_;
-  std::array<std::uint8_t, kCellCount> free_marks_{};  // robots whose map says Free, per cell
+  std::vector<std::uint16_t> free_marks_;  // robots whose map says Free, per cell (at grid().linear)
   std::size_t union_free_ = 0;
   std::uint64_t false_occupied_ = 0;
 };
