@@ -4,7 +4,11 @@ target_compile_options(mcswarm_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual -Wcast-align
   -Wimplicit-fallthrough -Wmissing-declarations
   # Bit-identical results across builds: never fuse a*b+c into an FMA behind our back.
-  -ffp-contract=off)
+  -ffp-contract=off
+  # Nothing reads errno after a maths call; without it a square root is one instruction instead of
+  # one plus a library call for negative arguments, and loops with square roots can be vectorised.
+  # It changes no value (unlike -ffast-math, which stays off).
+  -fno-math-errno)
 if(MCSWARM_WERROR)
   target_compile_options(mcswarm_options INTERFACE -Werror)
 endif()

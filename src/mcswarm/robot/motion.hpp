@@ -21,6 +21,7 @@
 // contact resolution (contacts.hpp) between them.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -68,32 +69,43 @@ struct Substep {
 };
 [[nodiscard]] Substep substep_of(const PiPuckSpec& spec);
 
-// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline.
+// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline, and
+// are written from three formulas that advance_bodies also applies to many bodies at once (in
+// vector registers), so that both give the same bits. The formulas have no branches: a branch on
+// whether a servo saturates is mispredicted whenever the robots' manoeuvres change.
+
+/// The heading after turning at `angular_velocity` for `seconds`, brought back into (-pi, pi] by one
+/// conditional turn (a sub-step turns by far less than a full turn), without a call to remainder().
+[[nodiscard]] inline double integrated_yaw(double yaw, double angular_velocity, double seconds) {
+  const double turned = yaw + angular_velocity * seconds;
+  return turned > std::numbers::pi ? turned - 2.0 * std::numbers::pi
+                                   : (turned <= -std::numbers::pi ? turned + 2.0 * std::numbers::pi : turned);
+}
+
+/// The factor by which the linear servo scales a velocity change of squared length `length_squared`:
+/// the clamp applies to the length of the 2-D change, so limit / length beyond the limit, and 1
+/// (x * 1 is exactly x) within it.
+[[nodiscard]] inline double servo_scale(double length_squared, double limit) {
+  return length_squared > limit * limit ? limit / std::sqrt(length_squared) : 1.0;
+}
+
+/// The angular servo's change: the difference to the target, clamped to +-limit.
+[[nodiscard]] inline double angular_servo_change(double difference, double limit) {
+  return std::clamp(difference, -limit, limit);
+}
 
 /// First part of a sub-step: move the body with its current velocities.
 inline void integrate_pose(BodyState& body, const Substep& substep) {
   body.pose.position += body.velocity * substep.seconds;
-  // One sub-step turns by far less than a full turn, so one conditional correction keeps the
-  // heading in (-pi, pi] without a call to remainder() in the hot loop.
-  double yaw = body.pose.yaw + body.angular_velocity * substep.seconds;
-  if (yaw > std::numbers::pi) yaw -= 2.0 * std::numbers::pi;
-  else if (yaw <= -std::numbers::pi) yaw += 2.0 * std::numbers::pi;
-  body.pose.yaw = yaw;
+  body.pose.yaw = integrated_yaw(body.pose.yaw, body.angular_velocity, substep.seconds);
 }
 
 /// Last part of a sub-step: the servos pull the velocities towards the targets, within their limits.
 inline void apply_servos(BodyState& body, const MotionTargets& targets, const Substep& substep) {
-  // The linear servo is a single 2-D force: the clamp applies to the length of the change.
-  Vec2 change = targets.velocity - body.velocity;
-  const double limit = substep.max_velocity_change;
-  const double length_squared = squared_norm(change);
-  if (length_squared > limit * limit) change *= limit / std::sqrt(length_squared);
-  body.velocity += change;
-
-  const double angular_limit = substep.max_angular_velocity_change;
-  const double angular_change = targets.angular_velocity - body.angular_velocity;
-  body.angular_velocity += std::fabs(angular_change) > angular_limit ? std::copysign(angular_limit, angular_change)
-                                                                     : angular_change;
+  const Vec2 change = targets.velocity - body.velocity;
+  body.velocity += change * servo_scale(squared_norm(change), substep.max_velocity_change);
+  body.angular_velocity +=
+      angular_servo_change(targets.angular_velocity - body.angular_velocity, substep.max_angular_velocity_change);
 }
 
 }  // namespace mcswarm

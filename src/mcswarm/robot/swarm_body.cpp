@@ -19,20 +19,55 @@ double broadphase_reach(const PiPuckSpec& spec, std::span<const BodyState> bodie
   return 2.0 * std::sqrt(fastest_squared) * tick_seconds + kBroadphaseMargin;
 }
 
-/// One tick of a body that cannot touch anything: it does not interact, so it runs all its sub-steps
-/// in one go (the same operations on the same values as the sub-step-major order of the bodies in
-/// contact), with its state in registers.
-void advance_free(const PiPuckSpec& spec, const Substep& substep, BodyState& body_in_memory, WheelCommand command) {
-  BodyState body = body_in_memory;
-  const MotionTargets targets = motion_targets(spec, body.pose.yaw, command);
+/// One tick of the bodies that cannot touch anything: they do not interact, so all their sub-steps
+/// run without contact passes, quantity by quantity over all of them (the formulas of motion.hpp,
+/// in the order of integrate_pose and apply_servos).
+void advance_free(const PiPuckSpec& spec, const Substep& substep, std::size_t count, double* __restrict x,
+                  double* __restrict y, double* __restrict yaw, double* __restrict vx, double* __restrict vy,
+                  double* __restrict angular, const double* __restrict target_vx, const double* __restrict target_vy,
+                  const double* __restrict target_angular) {
+  const double seconds = substep.seconds;
+  const double limit = substep.max_velocity_change;
+  const double angular_limit = substep.max_angular_velocity_change;
   for (int s = 0; s < spec.physics_substeps; ++s) {
-    integrate_pose(body, substep);
-    apply_servos(body, targets, substep);
+    for (std::size_t i = 0; i < count; ++i) {
+      x[i] += vx[i] * seconds;
+      y[i] += vy[i] * seconds;
+      yaw[i] = integrated_yaw(yaw[i], angular[i], seconds);
+      const double change_x = target_vx[i] - vx[i];
+      const double change_y = target_vy[i] - vy[i];
+      const double scale = servo_scale(change_x * change_x + change_y * change_y, limit);
+      vx[i] += change_x * scale;
+      vy[i] += change_y * scale;
+      angular[i] += angular_servo_change(target_angular[i] - angular[i], angular_limit);
+    }
   }
-  body_in_memory = body;
 }
 
 }  // namespace
+
+void PhysicsScratch::FreeBodies::clear() {
+  for (std::vector<double>* v : {&x, &y, &yaw, &vx, &vy, &angular, &target_vx, &target_vy, &target_angular}) v->clear();
+  index.clear();
+}
+
+void PhysicsScratch::FreeBodies::add(std::uint32_t body_index, const BodyState& body, const MotionTargets& targets) {
+  index.push_back(body_index);
+  x.push_back(body.pose.position.x);
+  y.push_back(body.pose.position.y);
+  yaw.push_back(body.pose.yaw);
+  vx.push_back(body.velocity.x);
+  vy.push_back(body.velocity.y);
+  angular.push_back(body.angular_velocity);
+  target_vx.push_back(targets.velocity.x);
+  target_vy.push_back(targets.velocity.y);
+  target_angular.push_back(targets.angular_velocity);
+}
+
+void PhysicsScratch::FreeBodies::store(std::span<BodyState> bodies) const {
+  for (std::size_t k = 0; k < index.size(); ++k)
+    bodies[index[k]] = BodyState{.pose = {{x[k], y[k]}, yaw[k]}, .velocity = {vx[k], vy[k]}, .angular_velocity = angular[k]};
+}
 
 void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
                     std::span<const WheelCommand> commands, PhysicsScratch& scratch) {
@@ -69,8 +104,16 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
   }
 
   const Substep substep = substep_of(spec);
-  for (std::size_t i = 0; i < bodies.size(); ++i)
-    if (member_of[i] == kFree) advance_free(spec, substep, bodies[i], commands[i]);
+  PhysicsScratch::FreeBodies& free = scratch.free_;
+  free.clear();
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (member_of[i] != kFree) continue;
+    free.add(static_cast<std::uint32_t>(i), bodies[i], motion_targets(spec, bodies[i].pose.yaw, commands[i]));
+  }
+  advance_free(spec, substep, free.index.size(), free.x.data(), free.y.data(), free.yaw.data(), free.vx.data(),
+               free.vy.data(), free.angular.data(), free.target_vx.data(), free.target_vy.data(),
+               free.target_angular.data());
+  free.store(bodies);
   if (members.empty()) return;
 
   // The contact group, sub-step by sub-step in the order of the header comment. The motion targets

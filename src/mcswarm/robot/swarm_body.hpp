@@ -12,8 +12,9 @@
 // The reach is twice the distance the fastest body (or the fastest possible command) covers in one
 // tick plus 1 mm, which is far more than any body can move, since contacts only ever average or
 // remove velocity. Only the robots that could touch something go through the sub-steps above
-// together; every other robot cannot interact with anything, so it runs all its sub-steps in one
-// go (the same operations on the same values), with its state in registers. A robot in open space
+// together; every other robot cannot interact with anything, so the free robots' sub-steps run on
+// their own, in arrays of each quantity that the compiler processes two robots at a time (the same
+// operations on the same values, motion.hpp). A robot in open space
 // thus costs one clearance look-up and its share of the sweep per tick, and then only its own free
 // motion, however many robots there are.
 //
@@ -42,7 +43,17 @@ class PhysicsScratch {
  private:
   friend void advance_bodies(const PiPuckSpec&, const StaticScene&, std::span<BodyState>, std::span<const WheelCommand>,
                              PhysicsScratch&);
+  /// The bodies that cannot touch anything this tick, one array per quantity, so that their sub-steps
+  /// run over all of them at once (the compiler turns that loop into vector operations).
+  struct FreeBodies {
+    std::vector<std::uint32_t> index;
+    std::vector<double> x, y, yaw, vx, vy, angular, target_vx, target_vy, target_angular;
+    void clear();
+    void add(std::uint32_t body_index, const BodyState& body, const MotionTargets& targets);
+    void store(std::span<BodyState> bodies) const;
+  };
   BodySweep sweep_;
+  FreeBodies free_;
   std::vector<BodyPair> pairs_;            ///< body pairs that may touch, then the same as entries of members_
   std::vector<std::int32_t> member_of_;    ///< per body: its entry in members_, or -1
   std::vector<std::uint32_t> members_;     ///< the bodies that may touch something
