@@ -40,7 +40,7 @@
 #include <span>
 
 #include "mcswarm/core/geometry.hpp"
-#include "mcswarm/robot/body_sweep.hpp"
+#include "mcswarm/robot/body_grid.hpp"
 #include "mcswarm/robot/motion.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
 #include "mcswarm/world/raycast.hpp"

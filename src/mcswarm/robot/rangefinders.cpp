@@ -86,7 +86,7 @@ void read_all_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std
   const double robot_reach = reach_of(spec) + spec.body_radius;
   const auto in_reach = [&](std::size_t i, std::size_t j) { return within_reach(spec, bodies[i], bodies[j]); };
   std::vector<BodyPair>& pairs = scratch.pairs_;
-  scratch.sweep_.find_pairs(bodies, robot_reach, in_reach, pairs);
+  scratch.grid_.find_pairs(bodies, robot_reach, in_reach, pairs);
   std::vector<std::uint32_t>& neighbours = scratch.neighbours_;
   neighbours.clear();
   if (!pairs.empty()) {

@@ -12,8 +12,8 @@
 // origins lie inside the body). If no static shape and no other robot comes that close, all eight
 // readings are `rangefinder_range` and nothing is cast; this is the usual case in open space.
 // `read_all_rangefinders` reads every robot at once and gives the same readings; it finds the pairs
-// of robots within reach of each other with a sweep along x (body_sweep.hpp) instead of testing
-// every pair, so its cost grows with the robots and not with their pairs, and keeps its working
+// of robots within reach of each other on a uniform grid (body_grid.hpp) instead of testing every
+// pair, so its cost grows with the robots and not with their pairs, and keeps its working
 // memory in a `RangefinderScratch` from tick to tick, so that a tick does not allocate.
 #pragma once
 
@@ -22,7 +22,7 @@
 #include <span>
 #include <vector>
 
-#include "mcswarm/robot/body_sweep.hpp"
+#include "mcswarm/robot/body_grid.hpp"
 #include "mcswarm/robot/motion.hpp"
 #include "mcswarm/robot/pipuck_spec.hpp"
 #include "mcswarm/world/raycast.hpp"
@@ -41,7 +41,7 @@ class RangefinderScratch {
  private:
   friend void read_all_rangefinders(const PiPuckSpec&, const StaticScene&, std::span<const BodyState>,
                                     std::span<RangeReadings>, RangefinderScratch&);
-  BodySweep sweep_;
+  BodyGrid grid_;
   std::vector<BodyPair> pairs_;            ///< robots within reach of each other, both ways round, sorted
   std::vector<std::uint32_t> neighbours_;  ///< the second robot of each of pairs_
 };

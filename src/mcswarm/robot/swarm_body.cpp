@@ -46,26 +46,31 @@ void advance_free(const PiPuckSpec& spec, const Substep& substep, std::size_t co
 
 }  // namespace
 
-void PhysicsScratch::FreeBodies::clear() {
-  for (std::vector<double>* v : {&x, &y, &yaw, &vx, &vy, &angular, &target_vx, &target_vy, &target_angular}) v->clear();
-  index.clear();
+void PhysicsScratch::FreeBodies::clear(std::size_t capacity) {
+  count = 0;
+  if (index.size() >= capacity) return;
+  index.resize(capacity);
+  for (std::vector<double>* v : {&x, &y, &yaw, &vx, &vy, &angular, &target_vx, &target_vy, &target_angular})
+    v->resize(capacity);
 }
 
 void PhysicsScratch::FreeBodies::add(std::uint32_t body_index, const BodyState& body, const MotionTargets& targets) {
-  index.push_back(body_index);
-  x.push_back(body.pose.position.x);
-  y.push_back(body.pose.position.y);
-  yaw.push_back(body.pose.yaw);
-  vx.push_back(body.velocity.x);
-  vy.push_back(body.velocity.y);
-  angular.push_back(body.angular_velocity);
-  target_vx.push_back(targets.velocity.x);
-  target_vy.push_back(targets.velocity.y);
-  target_angular.push_back(targets.angular_velocity);
+  MCSWARM_ASSERT(count < index.size(), "more free bodies than clear() made room for");
+  const std::size_t k = count++;
+  index[k] = body_index;
+  x[k] = body.pose.position.x;
+  y[k] = body.pose.position.y;
+  yaw[k] = body.pose.yaw;
+  vx[k] = body.velocity.x;
+  vy[k] = body.velocity.y;
+  angular[k] = body.angular_velocity;
+  target_vx[k] = targets.velocity.x;
+  target_vy[k] = targets.velocity.y;
+  target_angular[k] = targets.angular_velocity;
 }
 
 void PhysicsScratch::FreeBodies::store(std::span<BodyState> bodies) const {
-  for (std::size_t k = 0; k < index.size(); ++k)
+  for (std::size_t k = 0; k < count; ++k)
     bodies[index[k]] = BodyState{.pose = {{x[k], y[k]}, yaw[k]}, .velocity = {vx[k], vy[k]}, .angular_velocity = angular[k]};
 }
 
@@ -85,7 +90,7 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
     return squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit;
   };
   std::vector<BodyPair>& pairs = scratch.pairs_;
-  scratch.sweep_.find_pairs(bodies, pair_limit, may_touch, pairs);
+  scratch.grid_.find_pairs(bodies, pair_limit, may_touch, pairs);
   constexpr std::int32_t kFree = -1;
   constexpr std::int32_t kPaired = 0;  // until numbered below
   std::vector<std::int32_t>& member_of = scratch.member_of_;
@@ -105,12 +110,12 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
 
   const Substep substep = substep_of(spec);
   PhysicsScratch::FreeBodies& free = scratch.free_;
-  free.clear();
+  free.clear(bodies.size());
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (member_of[i] != kFree) continue;
     free.add(static_cast<std::uint32_t>(i), bodies[i], motion_targets(spec, bodies[i].pose.yaw, commands[i]));
   }
-  advance_free(spec, substep, free.index.size(), free.x.data(), free.y.data(), free.yaw.data(), free.vx.data(),
+  advance_free(spec, substep, free.count, free.x.data(), free.y.data(), free.yaw.data(), free.vx.data(),
                free.vy.data(), free.angular.data(), free.target_vx.data(), free.target_vy.data(),
                free.target_angular.data());
   free.store(bodies);
