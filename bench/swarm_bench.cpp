@@ -10,10 +10,9 @@
 // items_per_second at 10, 100 and 1000 robots compare directly; their ratio is the growth of the
 // cost per robot-tick. Times are CPU times (the machine is shared), medians of the repetitions.
 //
-// Radios: the paper's link model (k = 1/4) and the perfect link (every frame arrives, however far).
-// MACs: naive broadcast at every size, because this branch's mixed-criticality MAC (the paper's
-// protocol) keeps its acknowledgements in 64-bit sets, so it takes at most 64 nodes; the paper's
-// protocol is measured at 10 robots and at its limit of 64 robots.
+// The MAC is the paper's protocol (mixed-criticality, its default buffers, one slot per robot) at
+// every size; the links are the paper's link model (k = 1/4) and the perfect link (every frame
+// arrives, however far: every robot hears every sender, the most work for the receivers).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -28,46 +27,36 @@ constexpr std::int64_t kTimedTicks = 2000;  // 20 simulated seconds
 constexpr int kRepetitions = 3;             // each from a fresh simulation; the median is reported
 
 enum class Radio { kPaperLink, kPerfectLink };
-enum class Mac { kNaiveBroadcast, kMixedCriticality };
 
-SimulationSettings swarm_settings(int robots, Radio radio, Mac mac) {
+SimulationSettings swarm_settings(int robots, Radio radio) {
   SimulationSettings settings;
   settings.arena = scaled_for_swarm(ArenaGeneratorSettings{}, robots);
   settings.seed = 1;
   settings.cohesion = ConstantCohesion{};
   if (radio == Radio::kPerfectLink) settings.link = PerfectLink{};
   else settings.link = PaperLinkModel::with_k(0.25);
-  if (mac == Mac::kNaiveBroadcast) settings.mac = NaiveBroadcastSettings{};
-  else settings.mac = MixedCriticalitySettings{};
+  settings.mac = MixedCriticalitySettings{};
   return settings;
 }
 
-void BM_SwarmTicks(benchmark::State& bench, Radio radio, Mac mac) {
+void BM_SwarmTicks(benchmark::State& bench, Radio radio) {
   const int robots = static_cast<int>(bench.range(0));
-  Simulation simulation(swarm_settings(robots, radio, mac));
+  Simulation simulation(swarm_settings(robots, radio));
   simulation.run_until(Tick(kWarmUpSeconds * kTicksPerSecond));
   for (auto _ : bench) simulation.step();
   benchmark::DoNotOptimize(simulation.state().now);
   bench.SetItemsProcessed(bench.iterations() * robots);
 }
 
-/// The common options, and the swarm sizes: 10, 100 and 1000 robots, or up to `largest`.
-void swarm_sizes(benchmark::internal::Benchmark* bench, int largest) {
-  for (const int robots : {10, 100, 1000})
-    if (robots <= largest) bench->Arg(robots);
-  if (largest < 100) bench->Arg(largest);
+/// The common options and the swarm sizes: 10, 100 and 1000 robots.
+void every_size(benchmark::internal::Benchmark* bench) {
+  for (const int robots : {10, 100, 1000}) bench->Arg(robots);
   bench->Iterations(kTimedTicks)->Repetitions(kRepetitions)->ReportAggregatesOnly(true);
   bench->Unit(benchmark::kMicrosecond);
 }
-void every_size(benchmark::internal::Benchmark* bench) { swarm_sizes(bench, 1000); }
-void up_to_the_mixed_criticality_limit(benchmark::internal::Benchmark* bench) { swarm_sizes(bench, 64); }
 
-BENCHMARK_CAPTURE(BM_SwarmTicks, naive_paper_link, Radio::kPaperLink, Mac::kNaiveBroadcast)->Apply(every_size);
-BENCHMARK_CAPTURE(BM_SwarmTicks, naive_perfect_link, Radio::kPerfectLink, Mac::kNaiveBroadcast)->Apply(every_size);
-BENCHMARK_CAPTURE(BM_SwarmTicks, mixed_criticality_paper_link, Radio::kPaperLink, Mac::kMixedCriticality)
-    ->Apply(up_to_the_mixed_criticality_limit);
-BENCHMARK_CAPTURE(BM_SwarmTicks, mixed_criticality_perfect_link, Radio::kPerfectLink, Mac::kMixedCriticality)
-    ->Apply(up_to_the_mixed_criticality_limit);
+BENCHMARK_CAPTURE(BM_SwarmTicks, paper_link, Radio::kPaperLink)->Apply(every_size);
+BENCHMARK_CAPTURE(BM_SwarmTicks, perfect_link, Radio::kPerfectLink)->Apply(every_size);
 
 }  // namespace
 }  // namespace mcswarm

@@ -154,6 +154,26 @@ void ArenaGeneratorSettings::validate() const {
   }
 }
 
+ArenaGeneratorSettings scaled_for_swarm(const ArenaGeneratorSettings& paper, int robot_count) {
+  require_at_least(robot_count, 1, "the robot count of a scaled arena");
+  require_at_least(paper.robot_count, 1, "arena.robot_count");
+  const double area_factor = static_cast<double>(robot_count) / static_cast<double>(paper.robot_count);
+  const double length_factor = std::sqrt(area_factor);
+  const auto scaled_count = [&](int count) { return static_cast<int>(std::lround(count * area_factor)); };
+  ArenaGeneratorSettings scaled = paper;
+  scaled.robot_count = robot_count;
+  scaled.half_extent *= length_factor;
+  scaled.cluster_centre_limit *= length_factor;
+  scaled.robot_offset_limit *= length_factor;
+  scaled.robot_retry_offset_limit *= length_factor;
+  scaled.obstacle_centre_limit *= length_factor;
+  for (ObstacleGroupSettings& group : scaled.obstacle_groups) {
+    group.min_count = scaled_count(group.min_count);
+    group.max_count = scaled_count(group.max_count);
+  }
+  return scaled;
+}
+
 std::vector<Box> make_boundary_walls(double half_extent, double thickness) {
   const double length = 2.0 * half_extent;
   return {

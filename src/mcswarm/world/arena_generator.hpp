@@ -69,6 +69,17 @@ struct ArenaGeneratorSettings {
   void validate() const;
 };
 
+/// The settings `paper` scaled to `robot_count` robots at the same density: an arena that grows
+/// with the swarm (configs/swarm-1000.toml is this for 1000 robots from the paper's defaults).
+/// With f = robot_count / paper.robot_count, every placement length (half_extent, the cluster
+/// centre, robot offset and obstacle centre limits) grows by sqrt(f), so the arena, the robots'
+/// start cluster and the obstacle field keep the paper's robots and obstacles per square metre;
+/// each group's min_count and max_count grow by f (rounded to the nearest integer). Sizes of things
+/// (robot spacing, obstacle gap and shapes, wall thickness) and the retry limits stay as they are.
+/// The paper's generator itself is unchanged: the scaled settings only feed it other numbers.
+/// Throws mcswarm::Error if robot_count is not positive.
+[[nodiscard]] ArenaGeneratorSettings scaled_for_swarm(const ArenaGeneratorSettings& paper, int robot_count);
+
 /// The four boundary walls, in the order north, south, east, west: boxes of 2 * half_extent by
 /// thickness centred at (0, +-half_extent), and thickness by 2 * half_extent centred at
 /// (+-half_extent, 0). Ids "wall-north", "wall-south", "wall-east", "wall-west".
