@@ -102,37 +102,41 @@ TEST(AdvanceBodies, ManyTicksOfFreeMotionMatchTheClosedForm) {
 TEST(AdvanceBodies, FreeMotionIsTheSubStepOrderBitForBit) {
   // Without possible contacts advance_bodies runs each body's sub-steps in one go; the result
   // must be that of the documented order (all bodies integrate, then all servos, per sub-step).
+  // 10 bodies take the small-swarm path (each body in registers), 30 the general one (the free
+  // bodies' arrays, with the branch-free formulas of motion.hpp).
   const StaticScene scene(walled_arena());
   const PiPuckSpec spec;
-  RandomStream random(stream_key(21, StreamKind::kNodePlacement, 0));
-  std::vector<BodyState> bodies;
-  std::vector<WheelCommand> commands;
-  for (int i = 0; i < 10; ++i) {
-    // Two rows of five, 1 m apart: in 2 s at most 0.1 m/s nobody comes near anybody or a wall.
-    const Vec2 p{-2.0 + 1.0 * (i % 5) + random.uniform(-0.1, 0.1), (i < 5 ? -1.0 : 1.0) + random.uniform(-0.1, 0.1)};
-    bodies.push_back({Pose{p, random.uniform(-kPi, kPi)}, {random.uniform(-0.07, 0.07), random.uniform(-0.07, 0.07)},
-                      random.uniform(-3.0, 3.0)});
-  }
-  std::vector<BodyState> expected = bodies;
-  const Substep substep = substep_of(spec);
-  for (int t = 0; t < 200; ++t) {
-    commands.clear();
-    for (int i = 0; i < 10; ++i) {
-      const double left = random.uniform(-0.1, 0.1);
-      commands.push_back(i % 3 == 0 ? WheelCommand{left, -left} : WheelCommand{left, random.uniform(-0.1, 0.1)});
+  for (const int count : {10, 30}) {
+    RandomStream random(stream_key(21, StreamKind::kNodePlacement, static_cast<std::uint64_t>(count)));
+    std::vector<BodyState> bodies;
+    std::vector<WheelCommand> commands;
+    for (int i = 0; i < count; ++i) {
+      // Rows of five, 0.8 m apart: in 2 s at most 0.1 m/s nobody comes near anybody or a wall.
+      const Vec2 p{-1.6 + 0.8 * (i % 5) + random.uniform(-0.1, 0.1), -2.0 + 0.8 * (i / 5) + random.uniform(-0.1, 0.1)};
+      bodies.push_back({Pose{p, random.uniform(-kPi, kPi)}, {random.uniform(-0.07, 0.07), random.uniform(-0.07, 0.07)},
+                        random.uniform(-3.0, 3.0)});
     }
-    std::vector<MotionTargets> targets;
-    for (int i = 0; i < 10; ++i) targets.push_back(motion_targets(spec, expected[i].pose.yaw, commands[i]));
-    for (int s = 0; s < spec.physics_substeps; ++s) {
-      for (BodyState& body : expected) integrate_pose(body, substep);
-      for (int i = 0; i < 10; ++i) apply_servos(expected[i], targets[i], substep);
-    }
-    advance_bodies(spec, scene, bodies, commands);
-    for (int i = 0; i < 10; ++i) {
-      ASSERT_EQ(bodies[i].pose.position, expected[i].pose.position) << "tick " << t << " body " << i;
-      ASSERT_EQ(bodies[i].pose.yaw, expected[i].pose.yaw) << "tick " << t << " body " << i;
-      ASSERT_EQ(bodies[i].velocity, expected[i].velocity) << "tick " << t << " body " << i;
-      ASSERT_EQ(bodies[i].angular_velocity, expected[i].angular_velocity) << "tick " << t << " body " << i;
+    std::vector<BodyState> expected = bodies;
+    const Substep substep = substep_of(spec);
+    for (int t = 0; t < 200; ++t) {
+      commands.clear();
+      for (int i = 0; i < count; ++i) {
+        const double left = random.uniform(-0.1, 0.1);
+        commands.push_back(i % 3 == 0 ? WheelCommand{left, -left} : WheelCommand{left, random.uniform(-0.1, 0.1)});
+      }
+      std::vector<MotionTargets> targets;
+      for (int i = 0; i < count; ++i) targets.push_back(motion_targets(spec, expected[i].pose.yaw, commands[i]));
+      for (int s = 0; s < spec.physics_substeps; ++s) {
+        for (BodyState& body : expected) integrate_pose(body, substep);
+        for (int i = 0; i < count; ++i) apply_servos(expected[i], targets[i], substep);
+      }
+      advance_bodies(spec, scene, bodies, commands);
+      for (int i = 0; i < count; ++i) {
+        ASSERT_EQ(bodies[i].pose.position, expected[i].pose.position) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bodies[i].pose.yaw, expected[i].pose.yaw) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bodies[i].velocity, expected[i].velocity) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bodies[i].angular_velocity, expected[i].angular_velocity) << count << " bodies, tick " << t << " body " << i;
+      }
     }
   }
 }

@@ -69,16 +69,10 @@ ExplorationMap& ExplorationMap::operator=(const ExplorationMap& other) {
   return *this;
 }
 
-ExplorationMap::Tile& ExplorationMap::writable_tile_of(CellIndex cell) {
-  const std::size_t index = tile_index(static_cast<int>(static_cast<unsigned>(cell.cx) >> kTileShift),
-                                       static_cast<int>(static_cast<unsigned>(cell.cy) >> kTileShift));
-  if (tiles_[index] == &kUnknownTile) {
-    owned_.push_back(std::make_unique<Tile>());
-    owned_index_.push_back(static_cast<std::uint32_t>(index));
-    tiles_[index] = owned_.back().get();
-  }
-  // Every tile but kUnknownTile is one of owned_, which this map may write.
-  return const_cast<Tile&>(*tiles_[index]);
+void ExplorationMap::own_tile(std::size_t index) {
+  owned_.push_back(std::make_unique<Tile>());
+  owned_index_.push_back(static_cast<std::uint32_t>(index));
+  tiles_[index] = owned_.back().get();
 }
 
 void ExplorationMap::copy_statuses(std::span<CellStatus> out) const {

@@ -292,7 +292,15 @@ class ExplorationMap {
                               static_cast<int>(static_cast<unsigned>(cell.cy) >> kTileShift))];
   }
   /// The tile of `cell`, made writable (allocated) if it was still the shared Unknown tile.
-  Tile& writable_tile_of(CellIndex cell);
+  Tile& writable_tile_of(CellIndex cell) {
+    const std::size_t index = tile_index(static_cast<int>(static_cast<unsigned>(cell.cx) >> kTileShift),
+                                         static_cast<int>(static_cast<unsigned>(cell.cy) >> kTileShift));
+    if (tiles_[index] == &kUnknownTile) [[unlikely]] own_tile(index);
+    // Every tile but kUnknownTile is one of owned_, which this map may write.
+    return const_cast<Tile&>(*tiles_[index]);
+  }
+  /// Gives tile `index` (still the shared Unknown tile) storage of its own.
+  void own_tile(std::size_t index);
   /// The frontier word of grid column x (0..size-1) in tile row `tile_row`.
   [[nodiscard]] std::uint64_t frontier_word(int x, int tile_row) const {
     return tiles_[tile_index(static_cast<int>(static_cast<unsigned>(x) >> kTileShift), tile_row)]

@@ -43,6 +43,9 @@ struct BodyPair {
 
 class BodyGrid {
  public:
+  /// Up to this many bodies, every pair is asked about (the paper's swarm of 10: 45 pairs); the
+  /// callers' own small-swarm paths (one word of bits per body) use the same bound.
+  static constexpr std::size_t kAllPairsUpTo = 16;
   /// Fills `pairs` with the pairs (i < j) of `bodies` for which `accept(i, j)` holds, sorted, asking
   /// only about pairs in the same or neighbouring cells of side `limit` (> 0); `accept` must reject
   /// every pair whose centres are farther apart than `limit`. Positions must be finite. Allocates
@@ -80,8 +83,6 @@ class BodyGrid {
   /// Cells are a little wider than the limit: x / side then differs by less than 1 - 1e-9 for two
   /// bodies within the limit, far more than the rounding of the divisions (about 1e-13 here).
   static constexpr double kRelativeSlack = 1e-9;
-  /// Up to this many bodies, every pair is asked about (the paper's swarm of 10: 45 pairs).
-  static constexpr std::size_t kAllPairsUpTo = 16;
 
   struct Cell {
     std::int64_t y = 0;  ///< row first: the order is row by row

@@ -69,10 +69,12 @@ struct Substep {
 };
 [[nodiscard]] Substep substep_of(const PiPuckSpec& spec);
 
-// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline, and
-// are written from three formulas that advance_bodies also applies to many bodies at once (in
-// vector registers), so that both give the same bits. The formulas have no branches: a branch on
-// whether a servo saturates is mispredicted whenever the robots' manoeuvres change.
+// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline. The
+// three formulas below are the same arithmetic without branches, which advance_bodies applies to
+// many free bodies at once (in vector registers; a branch on whether a servo saturates would be
+// mispredicted whenever the robots' manoeuvres change); integrate_pose and apply_servos, which work
+// on one body at a time, keep the branches, which execute fewer instructions. Both give the same
+// bits (tests/robot/swarm_body_test.cpp, FreeMotionIsTheSubStepOrderBitForBit).
 
 /// The heading after turning at `angular_velocity` for `seconds`, brought back into (-pi, pi] by one
 /// conditional turn (a sub-step turns by far less than a full turn), without a call to remainder().
@@ -97,15 +99,27 @@ struct Substep {
 /// First part of a sub-step: move the body with its current velocities.
 inline void integrate_pose(BodyState& body, const Substep& substep) {
   body.pose.position += body.velocity * substep.seconds;
-  body.pose.yaw = integrated_yaw(body.pose.yaw, body.angular_velocity, substep.seconds);
+  // integrated_yaw with a branch: for one body at a time, the rarely taken branch costs fewer
+  // instructions than the selects (the same values).
+  double yaw = body.pose.yaw + body.angular_velocity * substep.seconds;
+  if (yaw > std::numbers::pi) yaw -= 2.0 * std::numbers::pi;
+  else if (yaw <= -std::numbers::pi) yaw += 2.0 * std::numbers::pi;
+  body.pose.yaw = yaw;
 }
 
 /// Last part of a sub-step: the servos pull the velocities towards the targets, within their limits.
 inline void apply_servos(BodyState& body, const MotionTargets& targets, const Substep& substep) {
-  const Vec2 change = targets.velocity - body.velocity;
-  body.velocity += change * servo_scale(squared_norm(change), substep.max_velocity_change);
-  body.angular_velocity +=
-      angular_servo_change(targets.angular_velocity - body.angular_velocity, substep.max_angular_velocity_change);
+  // servo_scale and angular_servo_change with branches, as in integrate_pose (the same values:
+  // scaling by 1 changes nothing, and copysign(limit, change) is the clamp beyond the limit).
+  Vec2 change = targets.velocity - body.velocity;
+  const double limit = substep.max_velocity_change;
+  const double length_squared = squared_norm(change);
+  if (length_squared > limit * limit) change *= limit / std::sqrt(length_squared);
+  body.velocity += change;
+  const double angular_limit = substep.max_angular_velocity_change;
+  const double angular_change = targets.angular_velocity - body.angular_velocity;
+  body.angular_velocity += std::fabs(angular_change) > angular_limit ? std::copysign(angular_limit, angular_change)
+                                                                     : angular_change;
 }
 
 }  // namespace mcswarm

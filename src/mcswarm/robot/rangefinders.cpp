@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -65,6 +66,63 @@ RangeReadings nothing_in_range(const PiPuckSpec& spec) {
   return readings;
 }
 
+/// Body indices as the set bits of one word, visited in increasing order: a small swarm's robots
+/// within reach of one robot.
+class BodyBits {
+ public:
+  explicit BodyBits(std::uint64_t bits) : bits_(bits) {}
+  [[nodiscard]] bool empty() const { return bits_ == 0; }
+
+  class Iterator {
+   public:
+    explicit Iterator(std::uint64_t rest) : rest_(rest) {}
+    std::size_t operator*() const { return static_cast<std::size_t>(std::countr_zero(rest_)); }
+    Iterator& operator++() {
+      rest_ &= rest_ - 1;  // clear the lowest member
+      return *this;
+    }
+    friend bool operator==(Iterator a, Iterator b) { return a.rest_ == b.rest_; }
+
+   private:
+    std::uint64_t rest_;
+  };
+  [[nodiscard]] Iterator begin() const { return Iterator(bits_); }
+  [[nodiscard]] Iterator end() const { return Iterator(0); }
+
+ private:
+  std::uint64_t bits_;
+};
+
+/// read_all_rangefinders for a small swarm (at most BodyGrid::kAllPairsUpTo bodies): every pair
+/// tested once (the squared distance is the same both ways round, a - b being exactly -(b - a)),
+/// each robot's neighbours kept as bits of one word; no scratch memory. The same readings as the
+/// general path, whose neighbour lists are in the same increasing order.
+void read_small_swarm(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
+                      std::span<RangeReadings> readings) {
+  static_assert(BodyGrid::kAllPairsUpTo <= 64, "one word of bits per body");
+  std::array<std::uint64_t, BodyGrid::kAllPairsUpTo> robots;
+  std::fill_n(robots.begin(), bodies.size(), std::uint64_t{0});
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    for (std::size_t j = i + 1; j < bodies.size(); ++j) {
+      if (within_reach(spec, bodies[i], bodies[j])) {
+        robots[i] |= std::uint64_t{1} << j;
+        robots[j] |= std::uint64_t{1} << i;
+      }
+    }
+  }
+  std::optional<UnitDirections> units;  // 8 square roots and divisions: only if some robot casts
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const NearShapes shapes = scene.shapes_near(bodies[i].pose.position, reach_of(spec));
+    const BodyBits near_robots(robots[i]);
+    if (shapes.empty() && near_robots.empty()) {
+      readings[i] = nothing_in_range(spec);
+      continue;
+    }
+    if (!units) units = unit_directions(spec);
+    readings[i] = cast_all(spec, *units, scene, bodies, i, shapes, near_robots);
+  }
+}
+
 }  // namespace
 
 RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
@@ -81,6 +139,10 @@ RangeReadings read_rangefinders(const PiPuckSpec& spec, const StaticScene& scene
 void read_all_rangefinders(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
                            std::span<RangeReadings> readings, RangefinderScratch& scratch) {
   MCSWARM_ASSERT(readings.size() == bodies.size(), "one reading per body");
+  if (bodies.size() <= BodyGrid::kAllPairsUpTo) {
+    read_small_swarm(spec, scene, bodies, readings);
+    return;
+  }
   // The pairs within reach, both ways round and sorted, so that each robot's neighbours (in
   // increasing index) follow one another in `pairs`.
   const double robot_reach = reach_of(spec) + spec.body_radius;

@@ -19,6 +19,35 @@ double broadphase_reach(const PiPuckSpec& spec, std::span<const BodyState> bodie
   return 2.0 * std::sqrt(fastest_squared) * tick_seconds + kBroadphaseMargin;
 }
 
+/// Whether any body may touch a static shape or another body this tick (all pairs: for small swarms).
+bool any_contact_possible(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
+                          double reach) {
+  const double pair_limit = 2.0 * spec.body_radius + 2.0 * reach;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (!scene.shapes_near(bodies[i].pose.position, spec.body_radius + reach).empty()) return true;
+    for (std::size_t j = i + 1; j < bodies.size(); ++j)
+      if (squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit) return true;
+  }
+  return false;
+}
+
+/// One tick of a small swarm in which nothing can touch anything (the usual tick of the paper's
+/// swarm): each body runs all its sub-steps in one go with its state in registers, which for a few
+/// bodies costs less than gathering them into the arrays of advance_free. The same formulas, so the
+/// same bits.
+void advance_small_free_swarm(const PiPuckSpec& spec, const Substep& substep, std::span<BodyState> bodies,
+                              std::span<const WheelCommand> commands) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    BodyState body = bodies[i];
+    const MotionTargets targets = motion_targets(spec, body.pose.yaw, commands[i]);
+    for (int s = 0; s < spec.physics_substeps; ++s) {
+      integrate_pose(body, substep);
+      apply_servos(body, targets, substep);
+    }
+    bodies[i] = body;
+  }
+}
+
 /// One tick of the bodies that cannot touch anything: they do not interact, so all their sub-steps
 /// run without contact passes, quantity by quantity over all of them (the formulas of motion.hpp,
 /// in the order of integrate_pose and apply_servos).
@@ -82,6 +111,10 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
                    "wheel command beyond max_wheel_speed (the controller must cap it)");
   }
   const double reach = broadphase_reach(spec, bodies);
+  if (bodies.size() <= BodyGrid::kAllPairsUpTo && !any_contact_possible(spec, scene, bodies, reach)) {
+    advance_small_free_swarm(spec, substep_of(spec), bodies, commands);
+    return;
+  }
 
   // Broadphase: the pairs of bodies that may touch, and every body's static shapes within reach.
   // The bodies with anything in reach become the members of the contact group, in index order.

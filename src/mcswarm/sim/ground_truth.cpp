@@ -51,7 +51,7 @@ std::pair<int, int> cells_reaching(const MapGrid& grid, double lo, double hi) {
 }  // namespace
 
 GroundTruth::GroundTruth(const Arena& arena)
-    : grid_(MapGrid::for_half_extent(arena.half_extent)), blocked_(grid_.cell_count(), false) {
+    : grid_(MapGrid::for_half_extent(arena.half_extent)), blocked_(grid_.cell_count(), 0) {
   // Each shape marks the cells it overlaps among those near its bounding rectangle (no cell farther
   // from the rectangle than a cell can overlap it); shapes outside the grid mark nothing.
   const auto mark = [&](const auto& shape, auto overlaps) {
@@ -62,7 +62,7 @@ GroundTruth::GroundTruth(const Arena& arena)
     for (int cx = cx_lo; cx <= cx_hi; ++cx) {
       for (int cy = cy_lo; cy <= cy_hi; ++cy) {
         const CellIndex cell{cx, cy};
-        if (overlaps(grid_.cell_centre(cell), shape)) blocked_[grid_.linear(cell)] = true;
+        if (overlaps(grid_.cell_centre(cell), shape)) blocked_[grid_.linear(cell)] = 1;
       }
     }
   };
@@ -78,7 +78,7 @@ GroundTruth::GroundTruth(const Arena& arena)
         },
         obstacle);
   }
-  free_cells_ = static_cast<std::size_t>(std::count(blocked_.begin(), blocked_.end(), false));
+  free_cells_ = static_cast<std::size_t>(std::count(blocked_.begin(), blocked_.end(), std::uint8_t{0}));
 }
 
 }  // namespace mcswarm

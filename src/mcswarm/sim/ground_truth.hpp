@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "mcswarm/app/exploration_map.hpp"
@@ -29,7 +30,7 @@ class GroundTruth {
 
  private:
   MapGrid grid_;
-  std::vector<bool> blocked_;  ///< at grid_.linear(cell)
+  std::vector<std::uint8_t> blocked_;  ///< at grid_.linear(cell): 1 blocked, 0 free (bytes: read per map change)
   std::size_t free_cells_ = 0;
 };
 
