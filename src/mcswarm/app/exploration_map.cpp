@@ -46,7 +46,10 @@ ExplorationMap::ExplorationMap(MapGrid grid)
       tiles_(static_cast<std::size_t>(tiles_per_side_) * static_cast<std::size_t>(tiles_per_side_), &kUnknownTile),
       column_frontiers_(static_cast<std::size_t>(grid.size()), 0) {
   changes_.reserve(kChangeLogReserve);
-  if (is_single_tile()) writable_tile_of({0, 0});  // see single_tile_cells
+  if (is_single_tile()) {  // see single_tile_cells and tile_of
+    own_tile(0);
+    single_tile_ = owned_[0].get();
+  }
 }
 
 ExplorationMap::ExplorationMap(const ExplorationMap& other)
@@ -61,6 +64,7 @@ ExplorationMap::ExplorationMap(const ExplorationMap& other)
   owned_.reserve(other.owned_.size());
   for (const std::unique_ptr<Tile>& tile : other.owned_) owned_.push_back(std::make_unique<Tile>(*tile));
   for (std::size_t k = 0; k < owned_.size(); ++k) tiles_[owned_index_[k]] = owned_[k].get();
+  if (other.single_tile_ != nullptr) single_tile_ = owned_[0].get();
   changes_.reserve(std::max(kChangeLogReserve, other.changes_.capacity()));
 }
 
@@ -83,7 +87,7 @@ void ExplorationMap::copy_statuses(std::span<CellStatus> out) const {
 
 std::span<const CellStatus> ExplorationMap::single_tile_cells() const {
   MCSWARM_ASSERT(is_single_tile(), "only a map of one tile has its cells in one place");
-  return tiles_[0]->cells;
+  return single_tile_->cells;
 }
 
 void ExplorationMap::set(CellIndex cell, CellStatus value) {

@@ -287,12 +287,16 @@ class ExplorationMap {
   [[nodiscard]] std::size_t tile_index(int tile_column, int tile_row) const {
     return static_cast<std::size_t>(tile_column * tiles_per_side_ + tile_row);
   }
+  // Each look-up goes straight to the tile of a single-tile map (the paper's): a predictable branch
+  // instead of the index arithmetic and the load from tiles_.
   [[nodiscard]] const Tile& tile_of(CellIndex cell) const {
+    if (single_tile_ != nullptr) return *single_tile_;
     return *tiles_[tile_index(static_cast<int>(static_cast<unsigned>(cell.cx) >> kTileShift),
                               static_cast<int>(static_cast<unsigned>(cell.cy) >> kTileShift))];
   }
   /// The tile of `cell`, made writable (allocated) if it was still the shared Unknown tile.
   Tile& writable_tile_of(CellIndex cell) {
+    if (single_tile_ != nullptr) return *single_tile_;
     const std::size_t index = tile_index(static_cast<int>(static_cast<unsigned>(cell.cx) >> kTileShift),
                                          static_cast<int>(static_cast<unsigned>(cell.cy) >> kTileShift));
     if (tiles_[index] == &kUnknownTile) [[unlikely]] own_tile(index);
@@ -303,14 +307,13 @@ class ExplorationMap {
   void own_tile(std::size_t index);
   /// The frontier word of grid column x (0..size-1) in tile row `tile_row`.
   [[nodiscard]] std::uint64_t frontier_word(int x, int tile_row) const {
+    if (single_tile_ != nullptr) return single_tile_->frontier[static_cast<unsigned>(x) & kTileMask];
     return tiles_[tile_index(static_cast<int>(static_cast<unsigned>(x) >> kTileShift), tile_row)]
         ->frontier[static_cast<unsigned>(x) & kTileMask];
   }
   /// |y - row| for the frontier of grid column x nearest to row y, if that is less than `limit`;
   /// otherwise some value >= limit (INT_MAX when the column has no frontier).
   [[nodiscard]] int nearest_frontier_row(int x, int y, int limit) const;
-  /// Points every tile of this map at its storage: owned tiles where written, kUnknownTile elsewhere.
-  void point_at(const ExplorationMap& layout);
 
   void store(CellIndex cell, CellStatus value);
 
@@ -318,6 +321,7 @@ class ExplorationMap {
   int tiles_per_side_;
   std::vector<const Tile*> tiles_;           ///< column-major by tile: tile (tx, ty) at tx * tiles_per_side + ty
   std::vector<std::unique_ptr<Tile>> owned_; ///< the tiles written so far, in the order they were
+  Tile* single_tile_ = nullptr;              ///< a single-tile map's tile (owned_[0], from the start); else null
   std::vector<std::uint32_t> owned_index_;   ///< per owned tile: its position in tiles_
   std::vector<std::uint16_t> column_frontiers_;  ///< frontiers per grid column
   int known_count_ = 0;
