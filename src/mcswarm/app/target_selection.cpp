@@ -59,37 +59,42 @@ TargetChoice choose_target(const TargetInputs& in) {
   MCSWARM_ASSERT(grid.contains(in.goal), "the neighbourhood centre must be on the grid");
   const std::span<const KnownRobot> others = in.others.entries();
 
-  // The centroid of the other robots. With nobody known it is 0/0 = NaN, which the reference lets
-  // poison every score (see the header); the paper-like option leaves the term out instead.
-  const bool cohesion_on =
-      in.cohesion.has_value() && !(others.empty() && s.empty_centroid == EmptyCentroid::kSkipCohesion);
-  Vec2 centroid;
-  if (cohesion_on) {
-    Vec2 sum;
-    for (const auto& robot : others)
-      sum += grid.cell_centre(s.centroid == CentroidSource::kTargets ? robot.target : robot.current);
-    const auto count = static_cast<double>(others.size());
-    centroid = {sum.x / count, sum.y / count};
-  }
-  const Vec2 heading = unit_vector(in.pose.yaw);
-
+  // One pass over the other robots (in a large swarm they are many, and each decision's cost is
+  // this pass): their centroid, and the robots near enough to matter for separation.
+  //
+  // The centroid: with nobody known it is 0/0 = NaN, which the reference lets poison every score
+  // (see the header); the paper-like option leaves the term out instead.
+  //
   // Only robots whose target is within reach of the separation table from some candidate matter;
   // the candidates are at most one cell from the goal. Skipping the rest keeps the summation order.
   // Their indices are kept for up to kNearRobots of them; should more be near (hundreds of robots
   // heading for the same 15 x 15 cells), every robot is visited instead, which adds the same terms
   // in the same order (the others are too far to add any).
+  const bool cohesion_on =
+      in.cohesion.has_value() && !(others.empty() && s.empty_centroid == EmptyCentroid::kSkipCohesion);
+  const bool centroid_of_targets = s.centroid == CentroidSource::kTargets;
+  const int separation_reach = static_cast<int>(s.separation.size());
   constexpr std::size_t kNearRobots = 256;
   std::array<std::uint16_t, kNearRobots> near;  // indices into `others`; the first near_count are set
   std::size_t near_count = 0;
   bool all_near_kept = true;
+  Vec2 sum;
   for (std::size_t r = 0; r < others.size(); ++r) {
-    if (chebyshev_distance(in.goal, others[r].target) > static_cast<int>(s.separation.size())) continue;
+    const KnownRobot& robot = others[r];
+    if (cohesion_on) sum += grid.cell_centre(centroid_of_targets ? robot.target : robot.current);
+    if (!all_near_kept || chebyshev_distance(in.goal, robot.target) > separation_reach) continue;
     if (near_count == kNearRobots) {
       all_near_kept = false;
-      break;
+      continue;
     }
     near[near_count++] = static_cast<std::uint16_t>(r);
   }
+  Vec2 centroid;
+  if (cohesion_on) {
+    const auto count = static_cast<double>(others.size());
+    centroid = {sum.x / count, sum.y / count};
+  }
+  const Vec2 heading = unit_vector(in.pose.yaw);
 
   std::array<double, kCandidateCount> chebyshev_frontier{};
   if (s.frontier_distance == FrontierDistance::kChebyshev) chebyshev_frontier = in.map.frontier_distances_around(in.goal);

@@ -28,7 +28,8 @@ inline constexpr std::int64_t kMaxDurationSeconds = 1'000'000;
 /// Any key counted in ticks (10 ms), so that tick arithmetic stays far from overflow.
 inline constexpr double kMaxTickCount = 1e12;
 /// Half the arena's side, m: the static scene's 5 cm distance grid covers the arena (32 MB at
-/// 50 m, 0.1 MB for the paper's 3 m). The explorers' map covers +-3.05 m, the paper's arena.
+/// 50 m, 0.1 MB for the paper's 3 m). The explorers' maps are sized from it (MapGrid, up to
+/// 100 m), but hold only the 64 x 64-cell tiles a robot has written into.
 inline constexpr double kMaxArenaHalfExtent = 50.0;
 /// The largest obstacle side or radius, m.
 inline constexpr double kMaxObstacleSize = 10.0;
