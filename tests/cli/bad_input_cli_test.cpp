@@ -90,7 +90,7 @@ const std::vector<BadInput> kBadInputs = {
     {"SetLargeArena", {"run", "--set", "arena.half_extent=1000"}, 2, {"arena.half_extent: 1000 is out of range"}},
     {"SetHugeObstacleCount",
      {"run", "--set", R"(arena.obstacle_groups=[{id_prefix="a", shape="box", size_x=1, size_y=1, max_count=2147483647}])"},
-     2, {"arena.obstacle_groups[0].max_count: 2147483647 is out of range: must be in [0, 60]"}},
+     2, {"arena.obstacle_groups[0].max_count: 2147483647 is out of range: must be in [0, 10000]"}},
     {"SetBrokenValue", {"run", "--set", "radio.link.k=[1, 2"}, 2, {"--set radio.link.k=[1, 2: [1, 2 is not a TOML value"}},
     {"SetDeepKey", {"run", "--set", repeated("a", 40000, ".") + "=1"}, 2, {"nested more than 32 levels deep"}},
     {"SetTooFewRobots", {"run", "--set", "arena.robot_count=1"}, 2, {"with --set arena.robot_count=1: radio.mac", "2..1024 nodes"}},
@@ -119,7 +119,7 @@ const std::vector<BadInput> kBadInputs = {
     {"SweepWithoutDb", {"sweep"}, 2, {"mcswarm sweep: error:", "--db is required"}},
     {"ArenaNegativeSeed", {"arena", "--seed", "-3"}, 2, {"--seed", "the seed must be >= 0"}},
     {"ArenaSeedTooLarge", {"arena", "--seed", "18446744073709551616"}, 2, {"--seed", "the seed must be at most 18446744073709551615"}},
-    {"RadioTooManyNodes", {"radio", "--nodes", "100"}, 2, {"--nodes"}},
+    {"RadioTooManyNodes", {"radio", "--nodes", "1025"}, 2, {"--nodes"}},
     {"RadioNegativeSpacing", {"radio", "--spacing", "-1"}, 2, {"--spacing: -1 is out of range: must be a finite number > 0"}},
     // mcswarm radio's keys ([radio_experiment]) and the flags that set them.
     {"RadioSpacingNotANumber", {"radio", "--set", "radio_experiment.spacing=abc"}, 2,

@@ -28,9 +28,14 @@ bool CellSet::contains(CellIndex cell) const {
 }
 
 std::size_t KnownRobots::position_of(NodeId id) const {
-  // A plain binary search: std::lower_bound's iterator arithmetic cost more than the search here.
+  // The ids are distinct and sorted, so `id` is at index id or below: a robot that has heard of
+  // every robot below `id` (as in a long run, which in a large swarm saves a search over hundreds
+  // of entries) has it exactly there; otherwise a plain binary search below that bound
+  // (std::lower_bound's iterator arithmetic cost more than the search here).
+  const std::size_t bound = std::min(entries_.size(), static_cast<std::size_t>(id.value()) + 1);
+  if (bound > 0 && entries_[bound - 1].id == id) return bound - 1;
   std::size_t lo = 0;
-  std::size_t hi = entries_.size();
+  std::size_t hi = bound;
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
     if (entries_[mid].id < id) lo = mid + 1;
