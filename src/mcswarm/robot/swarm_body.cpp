@@ -1,7 +1,6 @@
 #include "mcswarm/robot/swarm_body.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "mcswarm/core/assert.hpp"
@@ -20,33 +19,24 @@ double broadphase_reach(const PiPuckSpec& spec, std::span<const BodyState> bodie
   return 2.0 * std::sqrt(fastest_squared) * tick_seconds + kBroadphaseMargin;
 }
 
-/// The static shapes body `i` may touch this tick.
-SmallIndexSet static_candidates_of(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
-                                   std::size_t i, double reach) {
-  return scene.shapes_near(bodies[i].pose.position, spec.body_radius + reach);
-}
-
-/// Whether bodies i and j may touch each other this tick.
-bool may_touch(const PiPuckSpec& spec, std::span<const BodyState> bodies, std::size_t i, std::size_t j, double reach) {
-  const double pair_limit = 2.0 * spec.body_radius + 2.0 * reach;
-  return squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit;
-}
-
+/// Whether any body may touch a static shape or another body this tick (all pairs: for small swarms).
 bool any_contact_possible(const PiPuckSpec& spec, const StaticScene& scene, std::span<const BodyState> bodies,
                           double reach) {
+  const double pair_limit = 2.0 * spec.body_radius + 2.0 * reach;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
-    if (!static_candidates_of(spec, scene, bodies, i, reach).empty()) return true;
+    if (!scene.shapes_near(bodies[i].pose.position, spec.body_radius + reach).empty()) return true;
     for (std::size_t j = i + 1; j < bodies.size(); ++j)
-      if (may_touch(spec, bodies, i, j, reach)) return true;
+      if (squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit) return true;
   }
   return false;
 }
 
-/// One tick of bodies that cannot touch anything: they do not interact, so each runs all its
-/// sub-steps in one go (the same operations on the same values as the sub-step-major order of
-/// advance_with_contacts), with its state in registers.
-void advance_free(const PiPuckSpec& spec, std::span<BodyState> bodies, std::span<const WheelCommand> commands) {
-  const Substep substep = substep_of(spec);
+/// One tick of a small swarm in which nothing can touch anything (the usual tick of the paper's
+/// swarm): each body runs all its sub-steps in one go with its state in registers, which for a few
+/// bodies costs less than gathering them into the arrays of advance_free. The same formulas, so the
+/// same bits.
+void advance_small_free_swarm(const PiPuckSpec& spec, const Substep& substep, std::span<BodyState> bodies,
+                              std::span<const WheelCommand> commands) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     BodyState body = bodies[i];
     const MotionTargets targets = motion_targets(spec, body.pose.yaw, commands[i]);
@@ -58,46 +48,130 @@ void advance_free(const PiPuckSpec& spec, std::span<BodyState> bodies, std::span
   }
 }
 
-/// One tick with contacts possible: the sub-steps in the order of the header comment. The motion
-/// targets come from the start-of-tick headings and stay fixed for the whole tick.
-void advance_with_contacts(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                           std::span<const WheelCommand> commands, double reach) {
-  const std::size_t count = bodies.size();
-  std::array<SmallIndexSet, kMaxBodies> static_candidates;
-  std::array<SmallIndexSet, kMaxBodies> robot_candidates;
-  std::array<MotionTargets, kMaxBodies> targets;
-  for (std::size_t i = 0; i < count; ++i) {
-    static_candidates[i] = static_candidates_of(spec, scene, bodies, i, reach);
-    for (std::size_t j = i + 1; j < count; ++j)
-      if (may_touch(spec, bodies, i, j, reach)) robot_candidates[i].insert(j);
-    targets[i] = motion_targets(spec, bodies[i].pose.yaw, commands[i]);
-  }
-  const ContactCandidates candidates{std::span(static_candidates).first(count),
-                                     std::span(robot_candidates).first(count)};
-  const Substep substep = substep_of(spec);
+/// One tick of the bodies that cannot touch anything: they do not interact, so all their sub-steps
+/// run without contact passes, quantity by quantity over all of them (the formulas of motion.hpp,
+/// in the order of integrate_pose and apply_servos).
+void advance_free(const PiPuckSpec& spec, const Substep& substep, std::size_t count, double* __restrict x,
+                  double* __restrict y, double* __restrict yaw, double* __restrict vx, double* __restrict vy,
+                  double* __restrict angular, const double* __restrict target_vx, const double* __restrict target_vy,
+                  const double* __restrict target_angular) {
+  const double seconds = substep.seconds;
+  const double limit = substep.max_velocity_change;
+  const double angular_limit = substep.max_angular_velocity_change;
   for (int s = 0; s < spec.physics_substeps; ++s) {
-    for (BodyState& body : bodies) integrate_pose(body, substep);
-    separate_bodies(spec, scene, bodies, candidates);
-    for (std::size_t i = 0; i < count; ++i) apply_servos(bodies[i], targets[i], substep);
-    resolve_contact_velocities(spec, scene, bodies, candidates);
+    for (std::size_t i = 0; i < count; ++i) {
+      x[i] += vx[i] * seconds;
+      y[i] += vy[i] * seconds;
+      yaw[i] = integrated_yaw(yaw[i], angular[i], seconds);
+      const double change_x = target_vx[i] - vx[i];
+      const double change_y = target_vy[i] - vy[i];
+      const double scale = servo_scale(change_x * change_x + change_y * change_y, limit);
+      vx[i] += change_x * scale;
+      vy[i] += change_y * scale;
+      angular[i] += angular_servo_change(target_angular[i] - angular[i], angular_limit);
+    }
   }
 }
 
 }  // namespace
 
+void PhysicsScratch::FreeBodies::clear(std::size_t capacity) {
+  count = 0;
+  if (index.size() >= capacity) return;
+  index.resize(capacity);
+  for (std::vector<double>* v : {&x, &y, &yaw, &vx, &vy, &angular, &target_vx, &target_vy, &target_angular})
+    v->resize(capacity);
+}
+
+void PhysicsScratch::FreeBodies::add(std::uint32_t body_index, const BodyState& body, const MotionTargets& targets) {
+  MCSWARM_ASSERT(count < index.size(), "more free bodies than clear() made room for");
+  const std::size_t k = count++;
+  index[k] = body_index;
+  x[k] = body.pose.position.x;
+  y[k] = body.pose.position.y;
+  yaw[k] = body.pose.yaw;
+  vx[k] = body.velocity.x;
+  vy[k] = body.velocity.y;
+  angular[k] = body.angular_velocity;
+  target_vx[k] = targets.velocity.x;
+  target_vy[k] = targets.velocity.y;
+  target_angular[k] = targets.angular_velocity;
+}
+
+void PhysicsScratch::FreeBodies::store(std::span<BodyState> bodies) const {
+  for (std::size_t k = 0; k < count; ++k)
+    bodies[index[k]] = BodyState{.pose = {{x[k], y[k]}, yaw[k]}, .velocity = {vx[k], vy[k]}, .angular_velocity = angular[k]};
+}
+
 void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
-                    std::span<const WheelCommand> commands) {
+                    std::span<const WheelCommand> commands, PhysicsScratch& scratch) {
   MCSWARM_ASSERT(bodies.size() == commands.size(), "one wheel command per body");
-  MCSWARM_ASSERT(bodies.size() <= kMaxBodies, "too many bodies");
   for (const WheelCommand& c : commands) {
     MCSWARM_ASSERT(std::fabs(c.left) <= spec.max_wheel_speed && std::fabs(c.right) <= spec.max_wheel_speed,
                    "wheel command beyond max_wheel_speed (the controller must cap it)");
   }
   const double reach = broadphase_reach(spec, bodies);
-  if (any_contact_possible(spec, scene, bodies, reach))
-    advance_with_contacts(spec, scene, bodies, commands, reach);
-  else
-    advance_free(spec, bodies, commands);
+  if (bodies.size() <= BodyGrid::kAllPairsUpTo && !any_contact_possible(spec, scene, bodies, reach)) {
+    advance_small_free_swarm(spec, substep_of(spec), bodies, commands);
+    return;
+  }
+
+  // Broadphase: the pairs of bodies that may touch, and every body's static shapes within reach.
+  // The bodies with anything in reach become the members of the contact group, in index order.
+  const double pair_limit = 2.0 * spec.body_radius + 2.0 * reach;
+  const auto may_touch = [&](std::size_t i, std::size_t j) {
+    return squared_norm(bodies[j].pose.position - bodies[i].pose.position) < pair_limit * pair_limit;
+  };
+  std::vector<BodyPair>& pairs = scratch.pairs_;
+  scratch.grid_.find_pairs(bodies, pair_limit, may_touch, pairs);
+  constexpr std::int32_t kFree = -1;
+  constexpr std::int32_t kPaired = 0;  // until numbered below
+  std::vector<std::int32_t>& member_of = scratch.member_of_;
+  member_of.assign(bodies.size(), kFree);
+  for (const BodyPair& pair : pairs) member_of[pair.first] = member_of[pair.second] = kPaired;
+  std::vector<std::uint32_t>& members = scratch.members_;
+  std::vector<NearShapes>& static_shapes = scratch.static_shapes_;
+  members.clear();
+  static_shapes.clear();
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const NearShapes near = scene.shapes_near(bodies[i].pose.position, spec.body_radius + reach);
+    if (near.empty() && member_of[i] == kFree) continue;
+    member_of[i] = static_cast<std::int32_t>(members.size());
+    members.push_back(static_cast<std::uint32_t>(i));
+    static_shapes.push_back(near);
+  }
+
+  const Substep substep = substep_of(spec);
+  PhysicsScratch::FreeBodies& free = scratch.free_;
+  free.clear(bodies.size());
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (member_of[i] != kFree) continue;
+    free.add(static_cast<std::uint32_t>(i), bodies[i], motion_targets(spec, bodies[i].pose.yaw, commands[i]));
+  }
+  advance_free(spec, substep, free.count, free.x.data(), free.y.data(), free.yaw.data(), free.vx.data(),
+               free.vy.data(), free.angular.data(), free.target_vx.data(), free.target_vy.data(),
+               free.target_angular.data());
+  free.store(bodies);
+  if (members.empty()) return;
+
+  // The contact group, sub-step by sub-step in the order of the header comment. The motion targets
+  // come from the start-of-tick headings and stay fixed for the whole tick. Member numbers grow with
+  // body indices, so the pairs stay sorted.
+  for (BodyPair& pair : pairs) {
+    pair.first = static_cast<std::uint32_t>(member_of[pair.first]);
+    pair.second = static_cast<std::uint32_t>(member_of[pair.second]);
+  }
+  std::vector<MotionTargets>& targets = scratch.targets_;
+  targets.clear();
+  for (const std::uint32_t i : members) targets.push_back(motion_targets(spec, bodies[i].pose.yaw, commands[i]));
+  scratch.corrections_.resize(members.size());
+  const ContactCandidates candidates{members, static_shapes, pairs};
+  for (int s = 0; s < spec.physics_substeps; ++s) {
+    for (const std::uint32_t i : members) integrate_pose(bodies[i], substep);
+    separate_bodies(spec, scene, bodies, candidates, scratch.corrections_);
+    for (std::size_t m = 0; m < members.size(); ++m) apply_servos(bodies[members[m]], targets[m], substep);
+    resolve_contact_velocities(spec, scene, bodies, candidates, scratch.corrections_);
+  }
 }
 
 }  // namespace mcswarm

@@ -5,7 +5,9 @@
 // clock, bodies, wheel commands, MACs, the swarm's controller, the medium and its link channel,
 // metrics). `step` advances the state by one 10 ms tick in the reference's order
 // (docs/architecture.md), and is written as exactly that list of phases. Nothing allocates per tick
-// once the state is built (MAC queues reaching a new high-water mark excepted).
+// once the state is built, except when something reaches a new high-water mark: MAC queues, the
+// scratch buffers of the physics and the rangefinders, a controller's list of known robots or map
+// tiles (each bounded by the number of robots or cells).
 //
 // After `step` returns, the state holds that tick's data for anyone who looks (observers, traces,
 // the radio experiment): the frames offered (`outgoing`), what each radio received (`received`),
@@ -28,6 +30,8 @@
 #include "mcswarm/radio/mac_protocol.hpp"
 #include "mcswarm/radio/slot_medium.hpp"
 #include "mcswarm/robot/motion.hpp"
+#include "mcswarm/robot/rangefinders.hpp"
+#include "mcswarm/robot/swarm_body.hpp"
 #include "mcswarm/sim/ground_truth.hpp"
 #include "mcswarm/sim/metrics.hpp"
 #include "mcswarm/sim/simulation_settings.hpp"
@@ -65,6 +69,8 @@ struct SimulationState {
   std::vector<Vec2> positions;                   ///< scratch: positions after motion
   std::vector<RangeReadings> ranges;             ///< scratch: rangefinder readings after motion
   std::vector<Perception> perceptions;           ///< scratch: what each controller is given (points into this state)
+  PhysicsScratch physics_scratch;                ///< scratch: the physics broadphase's working memory
+  RangefinderScratch rangefinder_scratch;        ///< scratch: the rangefinders' working memory
   SwarmMetrics metrics;
   std::vector<SecondSample> series;              ///< one sample per whole simulated second so far
 

@@ -1,0 +1,62 @@
+// Robot-ticks per second for swarms of 10, 100 and 1000 robots: how the cost of a tick grows with
+// the swarm (issue 12: the cost per robot-tick at 1000 robots should be within 2x of that at 10).
+//
+// Each swarm explores an arena scaled to it at the paper's density (scaled_for_swarm, as
+// configs/swarm-1000.toml), seed 1, the constant cohesion policy (so that robots keep meeting, as
+// the cohesion policies of the study make them do). A benchmark builds the simulation (arena
+// generation is not timed), runs a warm-up of kWarmUpSeconds simulated seconds so that the robots
+// have left their start cluster, and then times kTimedTicks whole ticks (step(): controllers,
+// MAC, medium, physics, rangefinders, metrics), kRepetitions times. Items are robot-ticks, so
+// items_per_second at 10, 100 and 1000 robots compare directly; their ratio is the growth of the
+// cost per robot-tick. Times are CPU times (the machine is shared), medians of the repetitions.
+//
+// The MAC is the paper's protocol (mixed-criticality, its default buffers, one slot per robot) at
+// every size; the links are the paper's link model (k = 1/4) and the perfect link (every frame
+// arrives, however far: every robot hears every sender, the most work for the receivers).
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+
+#include "mcswarm/sim/simulation.hpp"
+
+namespace mcswarm {
+namespace {
+
+constexpr std::int64_t kWarmUpSeconds = 5;
+constexpr std::int64_t kTimedTicks = 2000;  // 20 simulated seconds
+constexpr int kRepetitions = 3;             // each from a fresh simulation; the median is reported
+
+enum class Radio { kPaperLink, kPerfectLink };
+
+SimulationSettings swarm_settings(int robots, Radio radio) {
+  SimulationSettings settings;
+  settings.arena = scaled_for_swarm(ArenaGeneratorSettings{}, robots);
+  settings.seed = 1;
+  settings.cohesion = ConstantCohesion{};
+  if (radio == Radio::kPerfectLink) settings.link = PerfectLink{};
+  else settings.link = PaperLinkModel::with_k(0.25);
+  settings.mac = MixedCriticalitySettings{};
+  return settings;
+}
+
+void BM_SwarmTicks(benchmark::State& bench, Radio radio) {
+  const int robots = static_cast<int>(bench.range(0));
+  Simulation simulation(swarm_settings(robots, radio));
+  simulation.run_until(Tick(kWarmUpSeconds * kTicksPerSecond));
+  for (auto _ : bench) simulation.step();
+  benchmark::DoNotOptimize(simulation.state().now);
+  bench.SetItemsProcessed(bench.iterations() * robots);
+}
+
+/// The common options and the swarm sizes: 10, 100 and 1000 robots.
+void every_size(benchmark::internal::Benchmark* bench) {
+  for (const int robots : {10, 100, 1000}) bench->Arg(robots);
+  bench->Iterations(kTimedTicks)->Repetitions(kRepetitions)->ReportAggregatesOnly(true);
+  bench->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK_CAPTURE(BM_SwarmTicks, paper_link, Radio::kPaperLink)->Apply(every_size);
+BENCHMARK_CAPTURE(BM_SwarmTicks, perfect_link, Radio::kPerfectLink)->Apply(every_size);
+
+}  // namespace
+}  // namespace mcswarm
