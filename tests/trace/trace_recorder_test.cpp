@@ -10,6 +10,7 @@
 
 #include "mcswarm/core/error.hpp"
 #include "mcswarm/trace/trace_format.hpp"
+#include "mcswarm/world/arena_generator.hpp"
 #include "recorded_trace.hpp"
 
 namespace mcswarm {
@@ -211,6 +212,30 @@ TEST(TraceRecorder, RecordsTheLastTickWhenTheIntervalDoesNotDivideTheRun) {
   const auto sink = [](std::string_view) {};
   EXPECT_THROW(TraceRecorder(simulation.spec(), {}, sink, TraceSettings{.pose_interval = Ticks(0)}), Error);
   EXPECT_THROW(TraceRecorder(simulation.spec(), {}, sink, TraceSettings{.block_length = Ticks(0)}), Error);
+}
+
+// A swarm in an arena grown for it (arena_generator.hpp) has a larger map grid, and more than 64
+// robots need more than 8 bytes per receiver set: the trace records both as they are.
+TEST(TraceRecorder, ALargerSwarmInALargerArena) {
+  SimulationSettings settings = short_run(MixedCriticalityCohesion{}, 0.25, 5, 4);
+  settings.arena = scaled_for_swarm(ArenaGeneratorSettings{}, 70);
+  Simulation simulation(settings);
+  const Trace trace = decode_trace(testing::record_trace_bytes(simulation, {}), "large");
+  const MapGrid grid = simulation.spec().truth.grid();
+  EXPECT_GT(grid.size(), kGridSize);
+  EXPECT_EQ(trace.grid, (TraceGrid{grid.size(), 1.0 / kCellsPerMetre, grid.offset()}));
+  ASSERT_EQ(trace.robot_count(), 70u);
+  EXPECT_EQ(trace.receiver_mask_bytes(), 9u);
+  EXPECT_EQ(trace.transmissions.size(), 400u);  // one slot owner per tick
+  std::size_t changes = 0;
+  for (const auto& robot_changes : trace.map_changes) {
+    for (const MapChange& change : robot_changes) {
+      EXPECT_TRUE(grid.contains(change.cell));
+      ++changes;
+    }
+  }
+  EXPECT_GT(changes, 0u);
+  EXPECT_EQ(first_series_difference(simulation.series(), trace_samples(trace)), "");
 }
 
 TEST(TraceRecorder, NaiveBroadcastHasNoCriticalityChanges) {

@@ -20,8 +20,11 @@ std::span<const CellChange> map_changes(const RobotView& view) {
   return view.map != nullptr ? view.map->changes() : std::span<const CellChange>{};
 }
 
-/// The grid of the explorer's maps (exploration_map.hpp).
-constexpr TraceGrid kExplorerGrid{kGridSize, 1.0 / kCellsPerMetre, kGridOffset};
+/// The grid of the robots' maps (exploration_map.hpp): the one the arena's size gives.
+TraceGrid map_grid_of(const SimulationSpec& spec) {
+  const MapGrid grid = spec.truth.grid();
+  return {grid.size(), 1.0 / kCellsPerMetre, grid.offset()};
+}
 
 /// The mixed-criticality MAC's busy period (payload sends, failed evaluations); zeros for MACs
 /// without one.
@@ -66,7 +69,7 @@ TraceRecorder::TraceRecorder(const SimulationSpec& spec, TraceHeader header, Tra
   block_.header.block_length = settings_.block_length;
   block_.arena = spec.arena;
   block_.robot_radius = spec.settings.robot.body_radius;
-  block_.grid = kExplorerGrid;
+  block_.grid = map_grid_of(spec);
   block_.initial_criticality.assign(robots, Criticality::kLo);
   block_.criticality_changes.resize(robots);
   block_.map_changes.resize(robots);
