@@ -559,6 +559,11 @@ void TraceWriter::write_block(const Trace& block) {
 
 bool TraceWriter::complete() const { return state_->begun && state_->written == state_->blocks; }
 
+TraceBlockRange TraceWriter::next_block() const {
+  MCSWARM_ASSERT(state_->begun && !complete(), "the next block of a trace writer that has begun and not completed");
+  return trace_block_range(state_->header, state_->written);
+}
+
 std::size_t trace_block_count(const TraceHeader& header) {
   MCSWARM_ASSERT(header.block_length.count() >= 1, "a trace's block length is at least one tick");
   const std::int64_t length = header.block_length.count();

@@ -84,6 +84,8 @@ class TraceWriter {
   void write_block(const Trace& block);
   /// Whether every block has been written.
   [[nodiscard]] bool complete() const;
+  /// The ticks of the block `write_block` takes next (after `begin`, until complete).
+  [[nodiscard]] TraceBlockRange next_block() const;
 
  private:
   struct State;

@@ -78,7 +78,6 @@ TraceRecorder::TraceRecorder(const SimulationSpec& spec, TraceHeader header, Tra
   robots_.resize(robots);
   ids_.resize(robots);
   views_.resize(robots);
-  block_end_ = trace_block_range(block_.header, 0).last;
   // The first block's size, reused by every later one.
   const auto frames = static_cast<std::size_t>(settings_.block_length.count() / settings_.pose_interval.count() + 2);
   block_.pose_ticks.reserve(frames);
@@ -86,6 +85,7 @@ TraceRecorder::TraceRecorder(const SimulationSpec& spec, TraceHeader header, Tra
   block_.transmissions.reserve(static_cast<std::size_t>(settings_.block_length.count()));
   block_.receiver_bits.reserve(static_cast<std::size_t>(settings_.block_length.count()) * block_.receiver_mask_bytes());
   writer_.begin(block_);
+  block_end_ = writer_.next_block().last;
 }
 
 void TraceRecorder::observe(const SimulationSpec& spec, const SimulationState& state) {
@@ -125,8 +125,7 @@ void TraceRecorder::observe(const SimulationSpec& spec, const SimulationState& s
 void TraceRecorder::finish_block() {
   writer_.write_block(block_);
   if (writer_.complete()) return;
-  ++blocks_written_;
-  block_end_ = trace_block_range(block_.header, blocks_written_).last;
+  block_end_ = writer_.next_block().last;
   block_.pose_ticks.clear();
   block_.poses.clear();
   block_.transmissions.clear();

@@ -70,9 +70,8 @@ class TraceRecorder {
   Ticks duration_;
   TraceWriter writer_;
   Trace block_;  ///< the data of the block being recorded
-  Tick block_end_;  ///< the last tick of the block being recorded
+  Tick block_end_;  ///< the last tick of the block being recorded (the writer's next block)
   Tick observed_;   ///< the last tick observed
-  std::size_t blocks_written_ = 0;
   std::vector<RobotMemory> robots_;
   std::vector<NodeId> ids_;       ///< the robots' ids, in the state's order
   std::vector<RobotView> views_;  ///< what their controllers showed after the tick just observed
