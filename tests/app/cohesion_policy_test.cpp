@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mcswarm/analysis/attempt_distribution.hpp"
 #include "mcswarm/app/exploration_map.hpp"
 #include "mcswarm/app/target_selection.hpp"
 #include "mcswarm/core/error.hpp"
@@ -169,6 +170,12 @@ TEST(PredictiveCohesion, BindToRadioRefusesWhatItCannotPredict) {
   EXPECT_NE(failure_of([&] { (void)bind_to_radio(PredictiveCohesion{}, custom, MixedCriticalitySettings{}, 10); })
                 .find("distance only"),
             std::string::npos);
+  // A swarm larger than the prediction's peers is refused before the run, not at a decision.
+  MixedCriticalitySettings paper;
+  paper.buffers = {{.name = "position", .criticality = Criticality::kHi, .ttl = Ticks(60), .target_acks = 9}};
+  EXPECT_NO_THROW((void)bind_to_radio(PredictiveCohesion{}, PerfectLink{}, paper, analysis::kMaxPeers + 1));
+  EXPECT_EQ(failure_of([&] { (void)bind_to_radio(PredictiveCohesion{}, PerfectLink{}, paper, 70); }),
+            "explorer.cohesion = \"predictive\" predicts over at most 64 peers, so it takes at most 65 robots, not 70");
 }
 
 TEST(CohesionPolicies, TableHasUniqueNamesAndAliasesInVariantOrder) {

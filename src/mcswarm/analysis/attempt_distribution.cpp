@@ -9,7 +9,6 @@
 namespace mcswarm::analysis {
 namespace {
 
-constexpr std::size_t kMaxPeers = 64;
 constexpr double kNegligibleSurvival = 1e-30;
 constexpr std::uint32_t kMaxTabulated = 65536;
 

@@ -27,6 +27,9 @@
 
 namespace mcswarm::analysis {
 
+/// The most peers these distributions take (their dynamic programme is sized for it).
+inline constexpr std::size_t kMaxPeers = 64;
+
 /// P(T > r): the probability that a message needing `target_acks` of the peers is not yet
 /// confirmed after `transmissions` transmissions, peer i acking each one with probability
 /// `ack_probabilities[i]`. A closed form of cost O(peers * (transmissions + peers)), cheap enough

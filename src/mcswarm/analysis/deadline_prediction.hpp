@@ -57,7 +57,8 @@ DistanceLaw distance_law(const LinkModel& link);
 double delivery_probability(const DistanceLaw& law, double metres);
 
 /// The same from the distances (m) to the peers, with PDR(d)^2 the ack probability of a peer at
-/// distance d (links symmetric). 1 if there are fewer peers than target acks. At most 64 peers.
+/// distance d (links symmetric). 1 if there are fewer peers than target acks. At most kMaxPeers
+/// (attempt_distribution.hpp) peers.
 double predicted_deadline_miss(std::span<const double> peer_distances, const DistanceLaw& link,
                                const DeadlinePrediction& settings = {});
 
