@@ -46,10 +46,16 @@ class SectionReader {
   u32(what) { this.need(4, what); const v = this.view.getUint32(this.at, true); this.at += 4; return v; }
   i32(what) { this.need(4, what); const v = this.view.getInt32(this.at, true); this.at += 4; return v; }
   f64(what) { this.need(8, what); const v = this.view.getFloat64(this.at, true); this.at += 8; return v; }
-  u64(what) {
+  /** A u64 as a BigInt: any value (seeds). */
+  bigU64(what) {
     this.need(8, what);
     const v = this.view.getBigUint64(this.at, true);
     this.at += 8;
+    return v;
+  }
+  /** A u64 as a Number: counts and ticks, which a JavaScript number holds exactly up to 2^53. */
+  u64(what) {
+    const v = this.bigU64(what);
     if (v > BigInt(Number.MAX_SAFE_INTEGER)) this.corrupt(`${what} ${v} is too large`);
     return Number(v);
   }
@@ -177,7 +183,7 @@ function checkSampleTimes(r, block, times) {
 const headerReaders = {
   HEAD(r, t) {
     t.programVersion = r.string('program version');
-    t.seed = r.u64('seed');
+    t.seed = r.bigU64('seed');
     t.configText = r.string('config text');
     t.policy = r.string('policy');
     t.linkK = r.f64('link k');
@@ -190,7 +196,7 @@ const headerReaders = {
   ARNA(r, t, acc) {
     t.halfExtent = r.f64('half extent');
     t.robotRadius = r.f64('robot radius');
-    t.arenaSeed = r.u64('arena seed');
+    t.arenaSeed = r.bigU64('arena seed');
     t.walls = [];
     for (let i = r.count(r.u32('wall count'), 44, 'wall count'); i > 0; --i) t.walls.push(readBox(r));
     t.obstacles = [];
@@ -421,7 +427,8 @@ function describeBlocks(trace) {
 /**
  * Decodes trace bytes (a Uint8Array). Returns an object with the header (programVersion, seed,
  * configText, policy, linkK, endTick, blockLength, blockCount), the arena (halfExtent,
- * robotRadius, walls, obstacles, robots, robotCount), poses (poseTicks, poses frame-major
+ * robotRadius, arenaSeed, walls, obstacles, robots, robotCount; the two seeds are BigInts, since
+ * a seed may be any integer up to 2^63 - 1 and a Number holds integers exactly only up to 2^53), poses (poseTicks, poses frame-major
  * x/y/yaw), transmissions (txTicks, txSenders, txKinds, txReceivers with maskBytes bytes each,
  * bufferNames), per-robot initialLevels and levelChanges, grid and per-robot mapChanges and
  * targets, and metrics by column name: the whole run, the blocks' data appended in order.

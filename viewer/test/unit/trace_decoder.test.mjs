@@ -16,7 +16,7 @@ test('header and arena', () => {
   assert.equal(trace.blockCount, 3);
   assert.equal(trace.policy, 'mixed');
   assert.equal(trace.linkK, 1);
-  assert.equal(trace.seed, 3);
+  assert.equal(trace.seed, 3n);
   assert.equal(trace.endTick, 3000);
   assert.equal(trace.robotCount, 10);
   assert.match(trace.configText, /\[experiment\]/);
@@ -167,6 +167,23 @@ function damagedAt(index, change) {
   copy[index] = withRaw(sections[index], raw);
   return joinSections(copy);
 }
+
+test('seeds beyond 2^53 are read exactly', async () => {
+  // experiment.seed takes any integer up to 2^63 - 1; HEAD has it after the program version
+  // (u32 length + bytes), ARNA after the half extent and the robot radius.
+  const seed = 2n ** 63n - 25n;
+  const atSeed = (view) => 4 + view.getUint32(0, true);
+  const damaged = splitSections(damagedAt(0, (raw, view) => view.setBigUint64(atSeed(view), seed, true)));
+  damaged[1] = withRaw(damaged[1], (() => {
+    const raw = rawOf(damaged[1]);
+    new DataView(raw.buffer, raw.byteOffset, raw.byteLength).setBigUint64(16, seed, true);
+    return raw;
+  })());
+  const big = await decodeTrace(joinSections(damaged));
+  assert.equal(big.seed, seed);
+  assert.equal(big.arenaSeed, seed);
+  assert.equal(big.robotCount, trace.robotCount);
+});
 
 test('block contents must fit their block', async () => {
   const level = rawOf(sections[atBlock(2, 'CRIT')])[0];
