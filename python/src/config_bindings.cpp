@@ -45,13 +45,28 @@ SweepValue to_config_value(const py::handle& value, const std::string& key) {
                                    py::str(py::type::of(value).attr("__name__")).cast<std::string>()));
 }
 
+/// A key set from Python, and what an error in it blames: the call as the user wrote it.
+struct PythonOverride {
+  std::string key;
+  SweepValue value;
+  std::string origin;  ///< e.g. "k=-1" (a keyword argument) or "Config.set('radio.link.k', -1)"
+};
+
 /// Appends the overrides and checks the result by parsing it; on failure `config` is unchanged.
-void apply_overrides(PyConfig& config, const std::vector<std::pair<std::string, SweepValue>>& assignments) {
+void apply_overrides(PyConfig& config, const std::vector<PythonOverride>& overrides) {
   ConfigSource candidate = config.source;
-  for (const auto& [key, value] : assignments) candidate.overrides.emplace_back(key, value);
+  for (const PythonOverride& o : overrides) candidate.overrides.emplace_back(o.key, o.value, o.origin);
   (void)parse_config(candidate);
   config.source = std::move(candidate);
-  config.settings.insert(config.settings.end(), assignments.begin(), assignments.end());
+  for (const PythonOverride& o : overrides) config.settings.emplace_back(o.key, o.value);
+}
+
+/// The Python literal of `value`, as in the call an error quotes.
+std::string python_literal(const py::object& value) { return py::repr(value).cast<std::string>(); }
+
+/// The override of `key` by the keyword argument `argument`, blamed on `argument=value`.
+PythonOverride keyword_override(const char* argument, const char* key, const py::object& value) {
+  return {key, to_config_value(value, key), fmt::format("{}={}", argument, python_literal(value))};
 }
 
 std::string repr(const PyConfig& config) {
@@ -201,19 +216,17 @@ RunRequest make_run_request(const py::object& config, const py::object& policy, 
                             const py::object& seed, const py::object& duration, const py::object& controller,
                             const py::object& link) {
   RunRequest request{config_from(config), py::none(), controller, link};
-  std::vector<std::pair<std::string, SweepValue>> overrides;
+  std::vector<PythonOverride> overrides;
   if (py::isinstance<py::str>(policy)) {
-    overrides.emplace_back("explorer.cohesion", policy.cast<std::string>());
+    overrides.push_back(keyword_override("policy", "explorer.cohesion", policy));
   } else if (PyType_Check(policy.ptr())) {
     request.policy = policy();  // a policy class: a fresh instance for this run
   } else {
     request.policy = policy;
   }
-  if (!k.is_none()) overrides.emplace_back("radio.link.k", to_config_value(k, "radio.link.k"));
-  if (!seed.is_none()) overrides.emplace_back("experiment.seed", to_config_value(seed, "experiment.seed"));
-  if (!duration.is_none()) {
-    overrides.emplace_back("experiment.duration_s", to_config_value(duration, "experiment.duration_s"));
-  }
+  if (!k.is_none()) overrides.push_back(keyword_override("k", "radio.link.k", k));
+  if (!seed.is_none()) overrides.push_back(keyword_override("seed", "experiment.seed", seed));
+  if (!duration.is_none()) overrides.push_back(keyword_override("duration", "experiment.duration_s", duration));
   if (!overrides.empty()) apply_overrides(request.config, overrides);
   return request;
 }
@@ -269,7 +282,8 @@ lists every key.)doc")
       .def(
           "set",
           [](PyConfig& config, const std::string& key, const py::object& value) -> PyConfig& {
-            apply_overrides(config, std::vector<std::pair<std::string, SweepValue>>{{key, to_config_value(value, key)}});
+            apply_overrides(config, {{key, to_config_value(value, key),
+                                      fmt::format("Config.set({}, {})", python_literal(py::str(key)), python_literal(value))}});
             return config;
           },
           py::arg("key"), py::arg("value"),

@@ -35,6 +35,9 @@ def test_a_bad_value_is_a_config_error_naming_the_key():
         config.set("explorer.cohesion", "sometimes")
     with pytest.raises(TypeError, match="radio.link.k.*bool, int, float or str"):
         config.set("radio.link.k", [0.5])
+    # The error quotes the call that set the key.
+    with pytest.raises(mcswarm.ConfigError, match=r"^Config.set\('radio.link.k', -1.0\): radio.link.k: -1 is out of range"):
+        config.set("radio.link.k", -1.0)
     config.set("radio.link.k", np.float64(0.5)).set("experiment.seed", np.int64(4))
     assert config.overrides == [("radio.link.k", 0.5), ("experiment.seed", 4)]
     still_works()
@@ -48,8 +51,15 @@ def test_config_errors_are_mcswarm_errors_and_value_errors():
 
 
 def test_bad_run_arguments_and_files_are_config_errors(tmp_path):
-    with pytest.raises(mcswarm.ConfigError, match="explorer.cohesion: 'sometimes' is not one of: .*mixed"):
+    with pytest.raises(mcswarm.ConfigError, match="^policy='sometimes': explorer.cohesion: 'sometimes' is not one of: .*mixed"):
         mcswarm.run(policy="sometimes")
+    # A keyword argument's error is blamed on the argument as written, not on the key it sets.
+    with pytest.raises(mcswarm.ConfigError, match=r"^k=-1: radio.link.k: -1 is out of range: must be > 0$"):
+        mcswarm.run(k=-1, duration=1)
+    with pytest.raises(mcswarm.ConfigError, match=r"^seed=-3: experiment.seed: -3 is out of range"):
+        mcswarm.Simulation(seed=-3)
+    with pytest.raises(mcswarm.ConfigError, match=r"^duration=0: experiment.duration_s"):
+        mcswarm.run(duration=0)
     with pytest.raises(mcswarm.ConfigError, match="nowhere.toml"):
         mcswarm.Config.load(tmp_path / "nowhere.toml")
     broken = tmp_path / "broken.toml"
