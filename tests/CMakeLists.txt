@@ -31,6 +31,7 @@ if(_cli_tests)
   add_dependencies(cli_tests mcswarm_cli)
   if(MCSWARM_HAVE_MPI)  # tests/cli/mpi_cli_test.cpp runs `mpirun ... mcswarm sweep --mpi`
     target_compile_definitions(cli_tests PRIVATE MCSWARM_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                                                 MCSWARM_MPI_MODULE_PATH="$<TARGET_FILE:mcswarm_mpi>"
                                                  MCSWARM_SANITIZED=$<BOOL:${MCSWARM_SANITIZE}>)
   endif()
   gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)

@@ -10,7 +10,7 @@
 #include "mcswarm/core/error.hpp"
 #include "sweep_options.hpp"
 #ifdef MCSWARM_HAVE_MPI
-#include "mcswarm/mpi/mpi_study.hpp"
+#include "mpi_module.hpp"
 #endif
 
 namespace mcswarm::cli {
@@ -30,7 +30,7 @@ void run_sweep_command(const SweepCommandOptions& options) {
   }
 #ifdef MCSWARM_HAVE_MPI
   const auto outcome =
-      run_study_mpi(options.study.apply(options.config.source()), options.study.study_options(options.database));
+      run_study_with_mpi_module(options.study.apply(options.config.source()), options.study.study_options(options.database));
   if (outcome) report_study(*outcome, options.database);  // rank 0
 #else
   fail("--mpi: this mcswarm was built without MPI; install OpenMPI (scripts/ensure-deps.sh installs libopenmpi-dev "

@@ -15,6 +15,7 @@ namespace mcswarm::test {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 #ifdef MCSWARM_MPIEXEC
 
@@ -115,6 +116,31 @@ TEST(MpiCli, AJobWhoseMpirunIsKilledCompletesWhenStartedAgain) {
 
 TEST(MpiCli, AJobKilledWholeCompletesWhenStartedAgain) {
   kill_and_restart("mpi-kill-all", [](Background& job) { job.kill_all(SIGKILL); });
+}
+
+// The program loads OpenMPI only for `sweep --mpi` (apps/mcswarm/mpi_module.hpp): the libraries
+// the dynamic loader maps at its start (as ldd lists them) include none of OpenMPI's, while the
+// MPI module next to it does link them.
+TEST(MpiModule, OnlySweepMpiLoadsOpenMpi) {
+  const CliResult at_start = run_command("ldd " + shell_quote(MCSWARM_CLI_PATH));
+  ASSERT_EQ(at_start.exit_code, 0) << at_start.err;
+  EXPECT_THAT(at_start.out, HasSubstr("libfmt"));  // the listing is there
+  EXPECT_THAT(at_start.out, Not(HasSubstr("libmpi")));
+  EXPECT_THAT(at_start.out, Not(HasSubstr("libopen-pal")));
+  const CliResult module_needs = run_command("ldd " + shell_quote(MCSWARM_MPI_MODULE_PATH));
+  EXPECT_THAT(module_needs.out, HasSubstr("libmpi")) << module_needs.err;
+}
+
+// A program whose MPI module is missing (copied on its own) says so and which file it looked for.
+TEST(MpiModule, AMissingModuleIsAClearError) {
+  const auto dir = fresh_dir("mpi-no-module");
+  std::filesystem::copy_file(MCSWARM_CLI_PATH, dir / "mcswarm");
+  const CliResult result = run_command(shell_quote((dir / "mcswarm").string()) + " sweep --mpi --db " +
+                                       shell_quote((dir / "x.sqlite").string()) + " --arenas 1");
+  EXPECT_EQ(result.exit_code, 1);
+  const std::string module_name = std::filesystem::path(MCSWARM_MPI_MODULE_PATH).filename().string();
+  EXPECT_THAT(result.err, HasSubstr("--mpi: cannot load mcswarm's MPI module " + (dir / module_name).string() + ": "));
+  EXPECT_THAT(result.err, HasSubstr("No such file"));
 }
 
 #else

@@ -367,4 +367,9 @@ std::optional<StudyOutcome> run_study_mpi(const ConfigSource& source, const Stud
   return std::nullopt;
 }
 
+extern "C" void mcswarm_run_study_mpi(const ConfigSource* source, const StudyOptions* options,
+                                      std::optional<StudyOutcome>* outcome) {
+  *outcome = run_study_mpi(*source, *options);
+}
+
 }  // namespace mcswarm

@@ -36,4 +36,11 @@ namespace mcswarm {
 /// failures, on a worker only for its own failure to start.
 std::optional<StudyOutcome> run_study_mpi(const ConfigSource& source, const StudyOptions& options);
 
+/// The entry point of the MPI module (mcswarm-mpi.so, built from this directory), which the program
+/// loads only for `sweep --mpi` (apps/mcswarm/mpi_module.hpp): *outcome = run_study_mpi(*source,
+/// *options); Errors propagate as they are. C linkage, so that the program finds it by this name.
+extern "C" void mcswarm_run_study_mpi(const ConfigSource* source, const StudyOptions* options,
+                                      std::optional<StudyOutcome>* outcome);
+inline constexpr const char* kMpiModuleEntryPoint = "mcswarm_run_study_mpi";
+
 }  // namespace mcswarm
