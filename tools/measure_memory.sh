@@ -10,14 +10,10 @@
 # (10^6 bytes), and the seed of the largest.
 set -euo pipefail
 
-if [[ $# -lt 1 ]]; then
-  echo "usage: $0 BINARY [SEEDS]" >&2
-  exit 2
-fi
+source "$(dirname "$0")/measure_common.sh"
+check_binary_arguments "BINARY [SEEDS]" "$@"
 binary=$1
 seeds=${2:-10}
-[[ -x $binary ]] || { echo "$0: $binary is not an executable" >&2; exit 2; }
-[[ -x /usr/bin/time ]] || { echo "$0: needs GNU time (/usr/bin/time; Debian package time)" >&2; exit 2; }
 
 maxrss_kib() { { /usr/bin/time -f %M "$@" >/dev/null; } 2>&1 | tail -n 1; }
 
@@ -28,11 +24,8 @@ for policy in none constant half mixed; do
     for ((seed = 1; seed <= seeds; ++seed)); do
       rows+=("$(maxrss_kib "$binary" run --policy "$policy" --k "$k" --seed "$seed" -q) $seed")
     done
-    printf '%s\n' "${rows[@]}" | sort -n | awk -v policy="$policy" -v k="$k" '
-      { kib[NR] = $1; seed[NR] = $2 }
-      END {
-        median = (NR % 2) ? kib[(NR + 1) / 2] : (kib[NR / 2] + kib[NR / 2 + 1]) / 2
-        printf "%-9s k=%-6s median %5.1f MB   largest %5.1f MB (seed %d)\n", policy, k, median * 1.024 / 1000, kib[NR] * 1.024 / 1000, seed[NR]
-      }'
+    median_kib=$(printf '%s\n' "${rows[@]}" | cut -d' ' -f1 | median)
+    printf '%s\n' "${rows[@]}" | sort -n | tail -n 1 | awk -v policy="$policy" -v k="$k" -v median="$median_kib" '
+      {printf "%-9s k=%-6s median %5.1f MB   largest %5.1f MB (seed %d)\n", policy, k, median * 1.024 / 1000, $1 * 1.024 / 1000, $2}'
   done
 done

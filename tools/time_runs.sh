@@ -8,13 +8,10 @@
 # Prints one line per policy and k: the median and every measurement, in seconds.
 set -euo pipefail
 
-if [[ $# -lt 1 ]]; then
-  echo "usage: $0 BINARY [REPEATS]" >&2
-  exit 2
-fi
+source "$(dirname "$0")/measure_common.sh"
+check_binary_arguments "BINARY [REPEATS]" "$@"
 binary=$1
 repeats=${2:-5}
-[[ -x $binary ]] || { echo "$0: $binary is not an executable" >&2; exit 2; }
 
 for policy in none constant half mixed; do
   for k in 0.25 1; do
@@ -22,7 +19,7 @@ for policy in none constant half mixed; do
     for ((i = 0; i < repeats; ++i)); do
       times+=("$( { /usr/bin/time -f %U "$binary" run --policy "$policy" --k "$k" --seed 1 -q >/dev/null; } 2>&1 )")
     done
-    median=$(printf '%s\n' "${times[@]}" | sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}')
+    median=$(printf '%s\n' "${times[@]}" | median)
     printf '%-9s k=%-5s median %5.3f s   (%s)\n' "$policy" "$k" "$median" "${times[*]}"
   done
 done
