@@ -1,4 +1,5 @@
-// Tests of radio/ring_queue: FIFO order across wrap-around and growth, and that capacity only grows.
+// Tests of radio/ring_queue: FIFO order across wrap-around and growth, that capacity only grows, and
+// that copies are independent queues with the same elements and capacity.
 #include "mcswarm/radio/ring_queue.hpp"
 
 #include <gtest/gtest.h>
@@ -37,6 +38,29 @@ TEST(RingQueue, CapacityDoublesWhenFullAndNeverShrinks) {
   EXPECT_EQ(queue.capacity(), 8u);
   queue.push_back(7);
   EXPECT_EQ(queue.front(), 7);
+}
+
+TEST(RingQueue, ACopyHasTheSameElementsAndCapacityAndIsIndependent) {
+  RingQueue<int> queue(4);
+  for (int i = 0; i < 6; ++i) queue.push_back(i);  // grown to 8
+  queue.pop_front();
+  queue.pop_front();
+  for (int i = 6; i < 10; ++i) queue.push_back(i);  // wrapped: 2..9 over the end of the ring
+  RingQueue<int> copy = queue;
+  ASSERT_EQ(copy.size(), 8u);
+  EXPECT_EQ(copy.capacity(), 8u);
+  for (std::size_t i = 0; i < copy.size(); ++i) EXPECT_EQ(copy[i], static_cast<int>(i) + 2);
+  copy.pop_front();
+  copy.push_back(10);
+  EXPECT_EQ(queue.front(), 2);  // the original is untouched
+  EXPECT_EQ(queue[7], 9);
+  RingQueue<int> assigned(1);
+  assigned = copy;
+  EXPECT_EQ(assigned.front(), 3);
+  EXPECT_EQ(assigned[7], 10);
+  RingQueue<int> moved = std::move(assigned);
+  EXPECT_EQ(moved.size(), 8u);
+  EXPECT_EQ(moved.front(), 3);
 }
 
 }  // namespace

@@ -4,11 +4,19 @@
 // so a queue must be able to grow. std::deque would allocate and free a block every few hundred
 // messages forever; this queue doubles its capacity when full and never shrinks, so once a run has
 // reached its high-water mark, queueing and popping never touch the heap again.
+//
+// The slots are raw memory, written only when an element is stored in them: a fresh buffer of
+// twice the capacity costs resident memory only for the elements moved into it and those queued
+// later, not for its empty half. In the paper's study the largest queues (the none policy at
+// k = 1/8, a robot dwelling for minutes) hold some 10^5 messages, and a buffer that was filled
+// when it was made took a run's peak memory from 2 to 3 times those messages' size at each growth.
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <new>
+#include <type_traits>
 #include <utility>
-#include <vector>
 
 #include "mcswarm/core/assert.hpp"
 
@@ -16,12 +24,27 @@ namespace mcswarm {
 
 template <class T>
 class RingQueue {
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>,
+                "elements are created in raw slots and never destroyed one by one");
+
  public:
-  explicit RingQueue(std::size_t initial_capacity = 16) : slots_(initial_capacity > 0 ? initial_capacity : 1) {}
+  explicit RingQueue(std::size_t initial_capacity = 16)
+      : capacity_(initial_capacity > 0 ? initial_capacity : 1), slots_(allocate(capacity_)) {}
+  /// A copy with the same capacity (a copied queue keeps its high-water mark) and the same elements.
+  RingQueue(const RingQueue& other) : capacity_(other.capacity_), size_(other.size_), slots_(allocate(capacity_)) {
+    for (std::size_t i = 0; i < size_; ++i) std::construct_at(&slots_[i], other[i]);
+  }
+  RingQueue& operator=(const RingQueue& other) {
+    if (this != &other) *this = RingQueue(other);
+    return *this;
+  }
+  RingQueue(RingQueue&& other) noexcept = default;
+  RingQueue& operator=(RingQueue&& other) noexcept = default;
+  ~RingQueue() = default;
 
   [[nodiscard]] bool empty() const { return size_ == 0; }
   [[nodiscard]] std::size_t size() const { return size_; }
-  [[nodiscard]] std::size_t capacity() const { return slots_.size(); }
+  [[nodiscard]] std::size_t capacity() const { return capacity_; }
 
   [[nodiscard]] const T& front() const {
     MCSWARM_ASSERT(size_ > 0, "front() of an empty queue");
@@ -34,17 +57,17 @@ class RingQueue {
   /// The i-th element from the front (0 = front).
   [[nodiscard]] const T& operator[](std::size_t i) const {
     MCSWARM_ASSERT(i < size_, "queue index out of range");
-    return slots_[(head_ + i) % slots_.size()];
+    return slots_[(head_ + i) % capacity_];
   }
 
   void push_back(const T& value) {
-    if (size_ == slots_.size()) grow();
-    slots_[(head_ + size_) % slots_.size()] = value;
+    if (size_ == capacity_) grow();
+    std::construct_at(&slots_[(head_ + size_) % capacity_], value);
     ++size_;
   }
   void pop_front() {
     MCSWARM_ASSERT(size_ > 0, "pop_front() of an empty queue");
-    head_ = (head_ + 1) % slots_.size();
+    head_ = (head_ + 1) % capacity_;
     --size_;
   }
   void clear() {
@@ -53,17 +76,29 @@ class RingQueue {
   }
 
  private:
+  struct Release {
+    void operator()(T* slots) const { ::operator delete(slots, std::align_val_t{alignof(T)}); }
+  };
+  using Slots = std::unique_ptr<T[], Release>;
+
+  /// Room for `count` elements, none of them created (and none of its pages touched).
+  static Slots allocate(std::size_t count) {
+    return Slots(static_cast<T*>(::operator new(count * sizeof(T), std::align_val_t{alignof(T)})));
+  }
+
   // Unrolls the ring into a buffer twice the size, front first.
   void grow() {
-    std::vector<T> bigger(slots_.size() * 2);
-    for (std::size_t i = 0; i < size_; ++i) bigger[i] = std::move(slots_[(head_ + i) % slots_.size()]);
+    Slots bigger = allocate(capacity_ * 2);
+    for (std::size_t i = 0; i < size_; ++i) std::construct_at(&bigger[i], slots_[(head_ + i) % capacity_]);
     slots_ = std::move(bigger);
+    capacity_ *= 2;
     head_ = 0;
   }
 
-  std::vector<T> slots_;
+  std::size_t capacity_;
   std::size_t head_ = 0;
   std::size_t size_ = 0;
+  Slots slots_;
 };
 
 }  // namespace mcswarm
