@@ -61,6 +61,15 @@ TEST(RingQueue, ACopyHasTheSameElementsAndCapacityAndIsIndependent) {
   RingQueue<int> moved = std::move(assigned);
   EXPECT_EQ(moved.size(), 8u);
   EXPECT_EQ(moved.front(), 3);
+  // The moved-from queue is an empty queue that still works.
+  EXPECT_TRUE(assigned.empty());  // NOLINT(bugprone-use-after-move): what is tested
+  assigned.push_back(11);
+  assigned.push_back(12);
+  EXPECT_EQ(assigned.front(), 11);
+  EXPECT_EQ(assigned[1], 12);
+  moved = std::move(assigned);
+  EXPECT_EQ(moved.size(), 2u);
+  EXPECT_EQ(moved[1], 12);
 }
 
 }  // namespace

@@ -38,8 +38,19 @@ class RingQueue {
     if (this != &other) *this = RingQueue(other);
     return *this;
   }
-  RingQueue(RingQueue&& other) noexcept = default;
-  RingQueue& operator=(RingQueue&& other) noexcept = default;
+  /// Moves leave `other` an empty queue of capacity 0, which grows to 1 at its next push.
+  RingQueue(RingQueue&& other) noexcept
+      : capacity_(std::exchange(other.capacity_, 0)),
+        head_(std::exchange(other.head_, 0)),
+        size_(std::exchange(other.size_, 0)),
+        slots_(std::move(other.slots_)) {}
+  RingQueue& operator=(RingQueue&& other) noexcept {
+    capacity_ = std::exchange(other.capacity_, 0);
+    head_ = std::exchange(other.head_, 0);
+    size_ = std::exchange(other.size_, 0);
+    slots_ = std::move(other.slots_);
+    return *this;
+  }
   ~RingQueue() = default;
 
   [[nodiscard]] bool empty() const { return size_ == 0; }
@@ -86,12 +97,13 @@ class RingQueue {
     return Slots(static_cast<T*>(::operator new(count * sizeof(T), std::align_val_t{alignof(T)})));
   }
 
-  // Unrolls the ring into a buffer twice the size, front first.
+  // Unrolls the ring into a buffer twice the size (one slot for a moved-from queue), front first.
   void grow() {
-    Slots bigger = allocate(capacity_ * 2);
+    const std::size_t bigger_capacity = capacity_ > 0 ? capacity_ * 2 : 1;
+    Slots bigger = allocate(bigger_capacity);
     for (std::size_t i = 0; i < size_; ++i) std::construct_at(&bigger[i], slots_[(head_ + i) % capacity_]);
     slots_ = std::move(bigger);
-    capacity_ *= 2;
+    capacity_ = bigger_capacity;
     head_ = 0;
   }
 
