@@ -1,8 +1,12 @@
-// Tests of radio/ring_queue: FIFO order across wrap-around and growth, that capacity only grows, and
-// that copies are independent queues with the same elements and capacity.
+// Tests of radio/ring_queue: FIFO order across wrap-around and growth, that capacity only grows,
+// that copies are independent queues with the same elements and capacity, and ranges pushed and
+// popped at once.
 #include "mcswarm/radio/ring_queue.hpp"
 
 #include <gtest/gtest.h>
+
+#include <span>
+#include <vector>
 
 namespace mcswarm {
 namespace {
@@ -70,6 +74,32 @@ TEST(RingQueue, ACopyHasTheSameElementsAndCapacityAndIsIndependent) {
   moved = std::move(assigned);
   EXPECT_EQ(moved.size(), 2u);
   EXPECT_EQ(moved[1], 12);
+}
+
+TEST(RingQueue, PushesAndPopsRangesAcrossWrapAroundAndGrowth) {
+  RingQueue<int> queue(4);
+  const std::vector<int> three = {1, 2, 3};
+  queue.push_back(std::span<const int>(three));
+  queue.pop_front(2);
+  EXPECT_EQ(queue.front(), 3);
+  const std::vector<int> two = {4, 5};
+  queue.push_back(std::span<const int>(two));  // wraps: 3 at slot 2, 4 and 5 at slots 3 and 0
+  EXPECT_EQ(queue.capacity(), 4u);
+  const std::vector<int> nine = {6, 7, 8, 9, 10, 11, 12, 13, 14};
+  queue.push_back(std::span<const int>(nine));  // 12 elements: grows 4 -> 8 -> 16
+  EXPECT_EQ(queue.capacity(), 16u);
+  ASSERT_EQ(queue.size(), 12u);
+  for (std::size_t i = 0; i < queue.size(); ++i) EXPECT_EQ(queue[i], static_cast<int>(i) + 3);
+  queue.push_back(std::span<const int>());  // nothing
+  queue.pop_front(0);
+  EXPECT_EQ(queue.size(), 12u);
+  queue.pop_front(12);
+  EXPECT_TRUE(queue.empty());
+  RingQueue<int> moved_from(2);
+  RingQueue<int> target = std::move(moved_from);
+  moved_from.push_back(std::span<const int>(three));  // NOLINT(bugprone-use-after-move): what is tested
+  EXPECT_EQ(moved_from.size(), 3u);
+  EXPECT_EQ(moved_from[2], 3);
 }
 
 }  // namespace

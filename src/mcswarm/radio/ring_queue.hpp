@@ -1,4 +1,5 @@
-// A FIFO queue on a ring buffer that only ever grows: the storage for MAC buffers.
+// A FIFO queue on a ring buffer that only ever grows: the storage of the MAC buffers (of their
+// elements, or of the bytes of PayloadQueue's runs).
 //
 // The reference's MAC queues have no length limit (a dwelling robot queues a message every tick),
 // so a queue must be able to grow. std::deque would allocate and free a block every few hundred
@@ -7,14 +8,15 @@
 //
 // The slots are raw memory, written only when an element is stored in them: a fresh buffer of
 // twice the capacity costs resident memory only for the elements moved into it and those queued
-// later, not for its empty half. In the paper's study the largest queues (the none policy at
-// k = 1/8, a robot dwelling for minutes) hold some 10^5 messages, and a buffer that was filled
-// when it was made took a run's peak memory from 2 to 3 times those messages' size at each growth.
+// later, not for its empty half (a buffer filled when it was made would take a queue's memory to 3
+// times its contents at each growth).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <new>
+#include <span>
 #include <type_traits>
 #include <utility>
 
@@ -76,10 +78,23 @@ class RingQueue {
     std::construct_at(&slots_[(head_ + size_) % capacity_], value);
     ++size_;
   }
-  void pop_front() {
-    MCSWARM_ASSERT(size_ > 0, "pop_front() of an empty queue");
-    head_ = (head_ + 1) % capacity_;
-    --size_;
+  /// Appends `values` in order (growing as often as needed first).
+  void push_back(std::span<const T> values) {
+    if (values.empty()) return;
+    while (capacity_ - size_ < values.size()) grow();
+    const std::size_t tail = (head_ + size_) % capacity_;
+    const std::size_t before_wrap = std::min(values.size(), capacity_ - tail);
+    std::uninitialized_copy_n(values.data(), before_wrap, &slots_[tail]);
+    std::uninitialized_copy_n(values.data() + before_wrap, values.size() - before_wrap, &slots_[0]);
+    size_ += values.size();
+  }
+  void pop_front() { pop_front(1); }
+  /// Removes the first `count` elements.
+  void pop_front(std::size_t count) {
+    MCSWARM_ASSERT(count <= size_, "pop_front() of more elements than the queue holds");
+    if (count == 0) return;
+    head_ = (head_ + count) % capacity_;
+    size_ -= count;
   }
   void clear() {
     head_ = 0;
