@@ -163,7 +163,7 @@ void MixedCriticalityMac::settle_last_transmission(Tick t) {
 }
 
 void MixedCriticalityMac::remove_head(Buffer& buffer, BufferId id, Settlement::Outcome outcome, Tick t) {
-  const QueuedMessage& head = buffer.queue.front();
+  const QueuedPayload& head = buffer.queue.front();
   last_settlement_ = Settlement{.outcome = outcome,
                                 .buffer = id,
                                 .queue_tick = head.queue_tick,
@@ -200,7 +200,7 @@ Frame MixedCriticalityMac::select_frame(Tick t) {
     Buffer& buffer = buffers_[i];
     const bool allowed = buffer.settings.criticality == Criticality::kHi || mode_ == Criticality::kLo;
     if (buffer.queue.empty() || !allowed || buffer.queue.front().queue_tick > t) continue;
-    const QueuedMessage& head = buffer.queue.front();
+    const QueuedPayload& head = buffer.queue.front();
     const BufferId id(static_cast<BufferId::rep_type>(i));
     tx_buffer_ = id;
     ++busy_;

@@ -39,7 +39,7 @@
 //
 // Per-tick calls follow the tick order of section 1.2: act(t) in the act phase, then (after the
 // medium) receive(t, ...), then any number of queue(..., t). None of them allocates once a buffer
-// has reached its high-water mark (see RingQueue).
+// has reached its high-water mark (see PayloadQueue).
 #pragma once
 
 #include <cstddef>
@@ -55,7 +55,7 @@
 #include "mcswarm/radio/criticality.hpp"
 #include "mcswarm/radio/frame.hpp"
 #include "mcswarm/radio/mac_counters.hpp"
-#include "mcswarm/radio/ring_queue.hpp"
+#include "mcswarm/radio/payload_queue.hpp"
 #include "mcswarm/radio/slot_table.hpp"
 
 namespace mcswarm {
@@ -142,13 +142,9 @@ class MixedCriticalityMac {
   [[nodiscard]] std::size_t head_acks(BufferId buffer) const { return get(buffer).acked_by.count(); }
 
  private:
-  struct QueuedMessage {
-    Payload payload;
-    Tick queue_tick;
-  };
   struct Buffer {
     BufferSettings settings;
-    RingQueue<QueuedMessage> queue{64};
+    PayloadQueue queue;
     BitField acked_by;                     // peers that acked the current head, one bit per node
     std::uint32_t head_transmissions = 0;  // sends of the current head so far
     BufferCounters counters{};
