@@ -18,7 +18,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cfloat>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 
@@ -247,6 +249,71 @@ TEST_F(TargetSelection, UnreachableFrontiersActLikeNoFrontierWithThePathOption) 
   const TargetChoice choice = choose();
   for (std::size_t k = 0; k < 9; ++k) EXPECT_EQ(choice.scores[k], -DBL_MAX) << "candidate " << k;
   EXPECT_EQ(choice.index, 0u);
+}
+
+// A robot's decisions reusing its last pass over the known robots (TargetInputs::last_pass) choose
+// exactly what fresh passes choose, through changes of every kind the pass depends on: robots heard
+// of for the first time, robots that moved, repeats of what a robot already said (the pass is
+// reused), a new goal, and cohesion switching on and off (as the mixed policy's does).
+TEST_F(TargetSelection, ReusingTheLastPassChoosesWhatAFreshPassChooses) {
+  KnownRobotsPass last_pass;
+  const auto choose_reusing = [&] {
+    return choose_target({map, goal, prev, bad, others, pose, goal_stuck, cohesion, settings, &last_pass});
+  };
+  int reused = 0;
+  for (int step = 0; step < 400; ++step) {
+    switch (step % 7) {
+      case 0: add_robot(step % 13, {30, 30}, {29 + step % 5, 28 + step % 6}); break;  // new or moved
+      case 1: cohesion = cohesion ? std::nullopt : std::optional<double>(8.0); break;
+      case 2: goal = CellIndex{29 + step % 3, 30}; break;
+      case 3: add_robot(step % 13, {30, 30}, {60 - step % 40, 5}); break;  // far away
+      default: {  // a repeat of what robot 0 last said, if it is known: changes nothing
+        if (const KnownRobot* robot = others.find(NodeId(0))) others.update(*robot);
+        break;
+      }
+    }
+    const std::uint64_t version_before = last_pass.version;
+    const bool could_reuse = last_pass.valid && version_before == others.version() && last_pass.goal == goal &&
+                             (!cohesion || last_pass.with_sum);
+    const TargetChoice reusing = choose_reusing();
+    const TargetChoice fresh = choose();
+    reused += could_reuse ? 1 : 0;
+    ASSERT_EQ(reusing.index, fresh.index) << "step " << step;
+    for (std::size_t k = 0; k < 9; ++k) {
+      // Bit for bit: NaN scores (cohesion with nobody known) compare unequal, so compare the bits.
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(reusing.scores[k]), std::bit_cast<std::uint64_t>(fresh.scores[k]))
+          << "step " << step << " candidate " << k;
+    }
+    EXPECT_EQ(last_pass.version, others.version());
+    EXPECT_EQ(last_pass.goal, goal);
+  }
+  EXPECT_GT(reused, 100);  // the repeats of the default case left the table as it was
+}
+
+// The pass is remade when the table changed, and a stale one would choose differently: a robot
+// heading for the base winner (31, 30) pushes the choice elsewhere.
+TEST_F(TargetSelection, ALastPassIsNotReusedAfterTheKnownRobotsChanged) {
+  KnownRobotsPass last_pass;
+  const auto choose_reusing = [&] {
+    return choose_target({map, goal, prev, bad, others, pose, goal_stuck, cohesion, settings, &last_pass});
+  };
+  add_robot(4, {50, 50}, {50, 50});
+  EXPECT_EQ(choose_reusing().index, 7u);
+  add_robot(4, {31, 30}, {31, 30});
+  EXPECT_NE(choose_reusing().index, 7u);
+  EXPECT_EQ(choose_reusing().index, choose().index);
+}
+
+TEST(KnownRobots, TheVersionChangesWithTheEntriesOnly) {
+  KnownRobots robots;
+  const std::uint64_t empty = robots.version();
+  robots.update({NodeId(5), {1, 1}, {2, 2}});
+  const std::uint64_t one = robots.version();
+  EXPECT_NE(one, empty);
+  robots.update({NodeId(5), {1, 1}, {2, 2}});  // says the same again
+  EXPECT_EQ(robots.version(), one);
+  robots.update({NodeId(5), {1, 1}, {2, 3}});  // a new target
+  EXPECT_NE(robots.version(), one);
 }
 
 TEST(KnownRobots, KeepsOneEntryPerIdSortedAndOverwrites) {

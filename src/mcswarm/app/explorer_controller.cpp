@@ -142,7 +142,7 @@ void ExplorerController::choose_new_goal(const Perception& in) {
                                                                      .known = &known_,
                                                                      .grid = map_.grid()});
   const TargetChoice& choice = last_choice_.emplace(
-      choose_target({map_, goal_, prev_, bad_cells_, known_, in.pose, goal_stuck_, cohesion, settings_}));
+      choose_target({map_, goal_, prev_, bad_cells_, known_, in.pose, goal_stuck_, cohesion, settings_, &known_pass_}));
   ++counters_.decisions;
   goal_stuck_ = choice.index == kGoalCandidate ? goal_stuck_ + 1 : 0;
   // In the degenerate cases (target_selection.hpp) the winner can be off the grid, where the

@@ -126,6 +126,7 @@ class ExplorerController {
   CellIndex prev_;
   CellSet bad_cells_;
   KnownRobots known_;
+  KnownRobotsPass known_pass_{};  // the last decision's pass over known_, reused while it holds
   int stuck_ = 0;
   int goal_stuck_ = 0;
   std::optional<Tick> last_hi_;

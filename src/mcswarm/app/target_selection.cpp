@@ -11,6 +11,38 @@ namespace {
 
 constexpr bool is_diagonal(std::size_t k) { return k % 2 == 0 && k != kGoalCandidate; }
 
+// One pass over the other robots (in a large swarm they are many, and a decision's cost is this
+// pass): the sum for their centroid, if cohesion is on, and the robots near enough to matter for
+// separation. Only robots whose target is within reach of the separation table from some candidate
+// matter; the candidates are at most one cell from the goal. Skipping the rest keeps the summation
+// order. Their indices are kept for up to kMaxNear of them; should more be near (hundreds of robots
+// heading for the same 15 x 15 cells), every robot is visited instead, which adds the same terms in
+// the same order (the others are too far to add any).
+void pass_over_known_robots(const TargetInputs& in, bool with_sum, KnownRobotsPass& pass) {
+  const MapGrid grid = in.map.grid();
+  const std::span<const KnownRobot> others = in.others.entries();
+  const bool centroid_of_targets = in.settings.centroid == CentroidSource::kTargets;
+  const int separation_reach = static_cast<int>(in.settings.separation.size());
+  pass.valid = true;
+  pass.version = in.others.version();
+  pass.goal = in.goal;
+  pass.with_sum = with_sum;
+  pass.all_near_kept = true;
+  pass.near_count = 0;
+  Vec2 sum;
+  for (std::size_t r = 0; r < others.size(); ++r) {
+    const KnownRobot& robot = others[r];
+    if (with_sum) sum += grid.cell_centre(centroid_of_targets ? robot.target : robot.current);
+    if (!pass.all_near_kept || chebyshev_distance(in.goal, robot.target) > separation_reach) continue;
+    if (pass.near_count == KnownRobotsPass::kMaxNear) {
+      pass.all_near_kept = false;
+      continue;
+    }
+    pass.near[pass.near_count++] = static_cast<std::uint16_t>(r);
+  }
+  pass.sum = sum;
+}
+
 }  // namespace
 
 namespace {
@@ -47,10 +79,12 @@ std::size_t KnownRobots::position_of(NodeId id) const {
 void KnownRobots::update(const KnownRobot& robot) {
   const std::size_t at = position_of(robot.id);
   if (at < entries_.size() && entries_[at].id == robot.id) {
+    if (entries_[at] == robot) return;
     entries_[at] = robot;
-    return;
+  } else {
+    entries_.insert(entries_.begin() + static_cast<std::ptrdiff_t>(at), robot);
   }
-  entries_.insert(entries_.begin() + static_cast<std::ptrdiff_t>(at), robot);
+  ++version_;
 }
 
 const KnownRobot* KnownRobots::find(NodeId id) const {
@@ -64,40 +98,18 @@ TargetChoice choose_target(const TargetInputs& in) {
   MCSWARM_ASSERT(grid.contains(in.goal), "the neighbourhood centre must be on the grid");
   const std::span<const KnownRobot> others = in.others.entries();
 
-  // One pass over the other robots (in a large swarm they are many, and each decision's cost is
-  // this pass): their centroid, and the robots near enough to matter for separation.
-  //
   // The centroid: with nobody known it is 0/0 = NaN, which the reference lets poison every score
   // (see the header); the paper-like option leaves the term out instead.
-  //
-  // Only robots whose target is within reach of the separation table from some candidate matter;
-  // the candidates are at most one cell from the goal. Skipping the rest keeps the summation order.
-  // Their indices are kept for up to kNearRobots of them; should more be near (hundreds of robots
-  // heading for the same 15 x 15 cells), every robot is visited instead, which adds the same terms
-  // in the same order (the others are too far to add any).
   const bool cohesion_on =
       in.cohesion.has_value() && !(others.empty() && s.empty_centroid == EmptyCentroid::kSkipCohesion);
-  const bool centroid_of_targets = s.centroid == CentroidSource::kTargets;
-  const int separation_reach = static_cast<int>(s.separation.size());
-  constexpr std::size_t kNearRobots = 256;
-  std::array<std::uint16_t, kNearRobots> near;  // indices into `others`; the first near_count are set
-  std::size_t near_count = 0;
-  bool all_near_kept = true;
-  Vec2 sum;
-  for (std::size_t r = 0; r < others.size(); ++r) {
-    const KnownRobot& robot = others[r];
-    if (cohesion_on) sum += grid.cell_centre(centroid_of_targets ? robot.target : robot.current);
-    if (!all_near_kept || chebyshev_distance(in.goal, robot.target) > separation_reach) continue;
-    if (near_count == kNearRobots) {
-      all_near_kept = false;
-      continue;
-    }
-    near[near_count++] = static_cast<std::uint16_t>(r);
-  }
+  KnownRobotsPass own_pass;
+  KnownRobotsPass& pass = in.last_pass != nullptr ? *in.last_pass : own_pass;
+  if (!pass.valid || pass.version != in.others.version() || pass.goal != in.goal || (cohesion_on && !pass.with_sum))
+    pass_over_known_robots(in, cohesion_on, pass);
   Vec2 centroid;
   if (cohesion_on) {
     const auto count = static_cast<double>(others.size());
-    centroid = {sum.x / count, sum.y / count};
+    centroid = {pass.sum.x / count, pass.sum.y / count};
   }
   const Vec2 heading = unit_vector(in.pose.yaw);
 
@@ -124,8 +136,8 @@ TargetChoice choose_target(const TargetInputs& in) {
       const auto d = static_cast<std::size_t>(chebyshev_distance(cell, other.target));
       if (d < s.separation.size()) score -= s.separation[d];
     };
-    if (all_near_kept) {
-      for (std::size_t r = 0; r < near_count; ++r) separate_from(others[near[r]]);
+    if (pass.all_near_kept) {
+      for (std::size_t r = 0; r < pass.near_count; ++r) separate_from(others[pass.near[r]]);
     } else {
       for (const KnownRobot& other : others) separate_from(other);
     }

@@ -29,6 +29,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -68,6 +69,9 @@ class KnownRobots {
  public:
   /// Records (or overwrites) what `id` last said.
   void update(const KnownRobot& robot);
+  /// Changes whenever an update changes the entries (a message that repeats what its sender last
+  /// said changes nothing), so that work derived from them can be reused until then.
+  [[nodiscard]] std::uint64_t version() const { return version_; }
   [[nodiscard]] std::span<const KnownRobot> entries() const { return entries_; }
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
   [[nodiscard]] bool empty() const { return entries_.empty(); }
@@ -79,6 +83,27 @@ class KnownRobots {
   [[nodiscard]] std::size_t position_of(NodeId id) const;
 
   std::vector<KnownRobot> entries_;
+  std::uint64_t version_ = 0;
+};
+
+/// The part of a decision that reads every known robot: the sum for their centroid and the robots
+/// whose target is near enough to the goal to matter for separation. In a swarm of 1000 it is most
+/// of a decision's cost, and it depends only on the known robots, the goal, whether cohesion is on
+/// and the robot's grid and settings, so a robot that decides again before it has heard anything
+/// new (a dwelling robot decides every tick) reuses its last one: TargetInputs::last_pass, which
+/// only one robot may use (it is checked against the table's version and the goal, not against the
+/// grid and settings, which are the robot's own).
+struct KnownRobotsPass {
+  static constexpr std::size_t kMaxNear = 256;  ///< beyond this many near robots, every robot is visited
+
+  bool valid = false;        ///< false until a decision has made it
+  std::uint64_t version = 0; ///< the KnownRobots::version() it was made from
+  CellIndex goal;            ///< the goal it was made for
+  bool with_sum = false;     ///< `sum` was taken (cohesion was on)
+  Vec2 sum;                  ///< of the centroid's cell centres, in the order of the entries
+  bool all_near_kept = true; ///< false: more than kMaxNear near robots, `near` is not used
+  std::size_t near_count = 0;
+  std::array<std::uint16_t, kMaxNear> near;  ///< indices into the entries; the first near_count are set
 };
 
 /// Everything a decision depends on.
@@ -92,6 +117,9 @@ struct TargetInputs {
   int goal_stuck = 0;        ///< consecutive decisions to stay, before this one
   std::optional<double> cohesion;  ///< coefficient in points per m^3, or nothing when cohesion is off
   const ExplorerSettings& settings;
+  /// This robot's pass from its last decision, reused if still valid and replaced otherwise; null:
+  /// a pass of the decision's own (the same choice either way).
+  KnownRobotsPass* last_pass = nullptr;
 };
 
 struct TargetChoice {
