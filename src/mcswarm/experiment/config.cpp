@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -55,11 +56,15 @@ ConfigSource read_config_file(const std::string& path) {
   if (std::filesystem::is_directory(status)) fail("cannot read config file '{}': it is a directory", path);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("cannot read config file '{}'", path);
-  // Read at most one byte more than allowed, so that an endless or huge file is refused at once.
-  std::string text(kMaxConfigBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // Read in blocks up to one byte more than allowed, so that an endless or huge file is refused at
+  // once and a config costs memory for its own few kilobytes only (not for the limit, all run long).
+  std::string text;
+  std::array<char, 4096> block{};
+  while (text.size() <= kMaxConfigBytes && in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) fail("cannot read config file '{}': read error", path);
-  text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxConfigBytes) {
     fail("config file '{}' is larger than {} bytes (a config is a few kilobytes)", path, kMaxConfigBytes);
   }
