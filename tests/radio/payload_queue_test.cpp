@@ -23,6 +23,22 @@ QueuedPayload message(std::size_t size, std::uint8_t first_byte, std::int64_t ti
   return queued;
 }
 
+/// `tick` moved by `delta` modulo 2^64: the test's ticks wrap around the ends of the range rather
+/// than overflow.
+std::int64_t wrapped(std::int64_t tick, std::uint64_t delta) {
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(tick) + delta);
+}
+
+/// Pops every message of `queue`, which must be `order`, and leaves it empty.
+void expect_pops_in_order(PayloadQueue& queue, const std::vector<QueuedPayload>& order) {
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    ASSERT_FALSE(queue.empty()) << "message " << i;
+    ASSERT_EQ(queue.front(), order[i]) << "message " << i;
+    queue.pop_front();
+  }
+  EXPECT_TRUE(queue.empty());
+}
+
 // Pushes and pops drawn at random, checked message by message against a std::deque: payloads of
 // every size, often repeats of the last one at the same tick step (which extend a run) and sometimes
 // not, ticks mostly rising by 0-2, sometimes jumping either way or to the extremes of the range.
@@ -43,10 +59,10 @@ TEST(PayloadQueue, IsTheFifoOfAPlainQueueForAnyPayloadsAndTicks) {
       switch ((draw >> 8) % 16) {
         case 0: tick = extreme_ticks[(draw >> 16) % extreme_ticks.size()]; break;
         case 1: tick = static_cast<std::int64_t>(draw >> 1) - (std::int64_t{1} << 62); break;
-        case 2: tick -= static_cast<std::int64_t>((draw >> 20) % 500); break;
+        case 2: tick = wrapped(tick, std::uint64_t{0} - (draw >> 20) % 500); break;
         case 3: step = static_cast<std::int64_t>((draw >> 20) % 3); [[fallthrough]];
         default:  // the same step as before, which continues a run of repeats
-          tick = static_cast<std::int64_t>(static_cast<std::uint64_t>(tick) + static_cast<std::uint64_t>(step));
+          tick = wrapped(tick, static_cast<std::uint64_t>(step));
           break;
       }
       const bool repeat = (draw >> 28) % 4 != 0;
@@ -111,11 +127,7 @@ TEST(PayloadQueue, StoresTheRunsBetweenTheFirstAndTheLast) {
   const std::vector<QueuedPayload> order = {message(6, 2, 1000), message(6, 2, 1001),      message(16, 1, 1001),
                                             message(6, 3, 1002), message(6, 3, 1002 + 64), message(6, 3, 1002 + 128),
                                             message(6, 2, 1002)};
-  for (const QueuedPayload& next : order) {
-    ASSERT_EQ(queue.front(), next);
-    queue.pop_front();
-  }
-  EXPECT_TRUE(queue.empty());
+  expect_pops_in_order(queue, order);
 }
 
 // A stuck robot's position messages: two every tick, differing in their target, each with the
@@ -137,11 +149,7 @@ TEST(PayloadQueue, StoresOnlyThePayloadBytesThatDifferFromThePreviousRun) {
   // the one before only in it, and 999 with the first, which differ from the one before in the
   // target and the expiry; each with a header of count, lead, size and mask.
   EXPECT_EQ(queue.stored_bytes(), 1998u * (1 + 1 + 1 + 2) + 999u * 2 + 999u * 1);
-  for (const QueuedPayload& next : pushed) {
-    ASSERT_EQ(queue.front(), next);
-    queue.pop_front();
-  }
-  EXPECT_TRUE(queue.empty());
+  expect_pops_in_order(queue, pushed);
 }
 
 TEST(PayloadQueue, KeepsNoBytesBeyondAPayloadsSize) {
