@@ -130,8 +130,8 @@ TEST(PayloadQueue, StoresTheRunsBetweenTheFirstAndTheLast) {
   expect_pops_in_order(queue, order);
 }
 
-// A stuck robot's position messages: two every tick, differing in their target, each with the
-// tick's expiry.
+// Position messages as some robots queue them at poor links: two every tick, differing in their
+// target, each with the tick's expiry.
 TEST(PayloadQueue, StoresOnlyThePayloadBytesThatDifferFromThePreviousRun) {
   PayloadQueue queue;
   std::vector<QueuedPayload> pushed;

@@ -3,7 +3,7 @@
 //
 // Why: the reference's queues have no length limit, and in the paper's study a robot that dwells on
 // a cell re-plans and queues the same coverage message (its cell is Free) every tick, so under the
-// none and mixed policies at k = 1/8 robots' coverage queues reach some 10^5 messages each. As
+// none and mixed policies at k = 1/8 robots' queues reach 10^4 to 10^5 messages each. As
 // plain values of 32 bytes (a 16-byte payload slot, its size, a 64-bit tick, padding) those queues
 // took the runs' peak memory to 14 MB. Here a *run* is a sequence of messages with the same payload
 // queued at evenly spaced ticks (T, T + s, T + 2s, ...); consecutive messages that continue the
@@ -19,9 +19,10 @@
 //   [which payload bytes differ from the previous run's: 16-bit mask] [those bytes]
 //
 // (a varint has 7 bits per byte, so small numbers take one byte). The bytes that differ matter for
-// the other large queues of the study, the position buffers at poor links: a stuck robot queues
-// two position messages every tick, alternating in their target and each with a new expiry tick,
-// which take 6 to 8 bytes each stored this way instead of 32. The ring grows and never shrinks, so
+// the other large queues of the study, the position buffers at poor links: some robots queue two
+// position messages every tick for minutes (seen under the none policy at k = 1/8), alternating in
+// their target and each with a new expiry tick, which take 6 to 8 bytes each stored this way
+// instead of 32. The ring grows and never shrinks, so
 // queueing and popping allocate nothing once a run has reached its high-water mark. Ticks may come
 // in any order: differences are taken modulo 2^64, so any two ticks' difference round-trips
 // exactly. A payload's bytes beyond its size are not kept; they read back as 0.
