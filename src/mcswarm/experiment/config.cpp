@@ -56,8 +56,8 @@ ConfigSource read_config_file(const std::string& path) {
   if (std::filesystem::is_directory(status)) fail("cannot read config file '{}': it is a directory", path);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("cannot read config file '{}'", path);
-  // Read in blocks up to one byte more than allowed, so that an endless or huge file is refused at
-  // once and a config costs memory for its own few kilobytes only (not for the limit, all run long).
+  // Read in blocks until more than allowed has been read, so that an endless or huge file is refused
+  // at once and a config costs memory for its own few kilobytes only (not for the limit, all run long).
   std::string text;
   std::array<char, 4096> block{};
   while (text.size() <= kMaxConfigBytes && in) {
