@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -99,17 +101,24 @@ TEST(AdvanceBodies, ManyTicksOfFreeMotionMatchTheClosedForm) {
     EXPECT_NEAR(distance(bodies[i].pose.position, {-1.0 + 0.2 * i, 0.0}), 0.101565, 1e-12) << i;
 }
 
+/// The bits of a double, so that comparisons tell -0 from +0.
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
 TEST(AdvanceBodies, FreeMotionIsTheSubStepOrderBitForBit) {
-  // Without possible contacts advance_bodies runs each body's sub-steps in one go; the result
-  // must be that of the documented order (all bodies integrate, then all servos, per sub-step).
-  // 10 bodies take the small-swarm path (each body in registers), 30 the general one (the free
-  // bodies' arrays, with the branch-free formulas of motion.hpp).
+  // Without possible contacts advance_bodies runs each body's sub-steps in one go, and stops
+  // evaluating a body's servos once they leave its velocities unchanged; the result must be that of
+  // the documented order (all bodies integrate, then all servos, per sub-step), bit for bit (signed
+  // zeros included). 10 bodies take the small-swarm path (each body in registers), 30 the general
+  // one (the free bodies' arrays, with the branch-free formulas of motion.hpp). A command is held
+  // for 1-4 ticks, so that servos settle within ticks as well as saturate; a sixth of the commands
+  // stop the body (zero speed: targets of signed zeros).
   const StaticScene scene(walled_arena());
   const PiPuckSpec spec;
   for (const int count : {10, 30}) {
     RandomStream random(stream_key(21, StreamKind::kNodePlacement, static_cast<std::uint64_t>(count)));
     std::vector<BodyState> bodies;
-    std::vector<WheelCommand> commands;
+    std::vector<WheelCommand> commands(static_cast<std::size_t>(count));
+    std::vector<int> held_for(static_cast<std::size_t>(count), 0);
     for (int i = 0; i < count; ++i) {
       // Rows of five, 0.8 m apart: in 2 s at most 0.1 m/s nobody comes near anybody or a wall.
       const Vec2 p{-1.6 + 0.8 * (i % 5) + random.uniform(-0.1, 0.1), -2.0 + 0.8 * (i / 5) + random.uniform(-0.1, 0.1)};
@@ -118,11 +127,15 @@ TEST(AdvanceBodies, FreeMotionIsTheSubStepOrderBitForBit) {
     }
     std::vector<BodyState> expected = bodies;
     const Substep substep = substep_of(spec);
+    int settled_ticks = 0;  // body-ticks whose servos ended the tick settled (the shortcut's case)
     for (int t = 0; t < 200; ++t) {
-      commands.clear();
-      for (int i = 0; i < count; ++i) {
+      for (std::size_t i = 0; i < commands.size(); ++i) {
+        if (held_for[i]-- > 0) continue;
+        held_for[i] = static_cast<int>(random.uniform(0.0, 4.0));
         const double left = random.uniform(-0.1, 0.1);
-        commands.push_back(i % 3 == 0 ? WheelCommand{left, -left} : WheelCommand{left, random.uniform(-0.1, 0.1)});
+        const double kind = random.uniform(0.0, 6.0);
+        commands[i] = kind < 1.0 ? WheelCommand{0.0, 0.0}
+                                 : (kind < 3.0 ? WheelCommand{left, -left} : WheelCommand{left, random.uniform(-0.1, 0.1)});
       }
       std::vector<MotionTargets> targets;
       for (int i = 0; i < count; ++i) targets.push_back(motion_targets(spec, expected[i].pose.yaw, commands[i]));
@@ -130,14 +143,28 @@ TEST(AdvanceBodies, FreeMotionIsTheSubStepOrderBitForBit) {
         for (BodyState& body : expected) integrate_pose(body, substep);
         for (int i = 0; i < count; ++i) apply_servos(expected[i], targets[i], substep);
       }
+      for (int i = 0; i < count; ++i) {
+        BodyState next = expected[i];
+        apply_servos(next, targets[i], substep);
+        if (bits(next.velocity.x) == bits(expected[i].velocity.x) && bits(next.velocity.y) == bits(expected[i].velocity.y) &&
+            bits(next.angular_velocity) == bits(expected[i].angular_velocity))
+          ++settled_ticks;
+      }
       advance_bodies(spec, scene, bodies, commands);
       for (int i = 0; i < count; ++i) {
-        ASSERT_EQ(bodies[i].pose.position, expected[i].pose.position) << count << " bodies, tick " << t << " body " << i;
-        ASSERT_EQ(bodies[i].pose.yaw, expected[i].pose.yaw) << count << " bodies, tick " << t << " body " << i;
-        ASSERT_EQ(bodies[i].velocity, expected[i].velocity) << count << " bodies, tick " << t << " body " << i;
-        ASSERT_EQ(bodies[i].angular_velocity, expected[i].angular_velocity) << count << " bodies, tick " << t << " body " << i;
+        const BodyState& got = bodies[i];
+        const BodyState& want = expected[i];
+        ASSERT_EQ(bits(got.pose.position.x), bits(want.pose.position.x)) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bits(got.pose.position.y), bits(want.pose.position.y)) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bits(got.pose.yaw), bits(want.pose.yaw)) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bits(got.velocity.x), bits(want.velocity.x)) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bits(got.velocity.y), bits(want.velocity.y)) << count << " bodies, tick " << t << " body " << i;
+        ASSERT_EQ(bits(got.angular_velocity), bits(want.angular_velocity)) << count << " bodies, tick " << t << " body " << i;
       }
     }
+    // Both cases occur often: servos still working at the end of a tick, and settled ones.
+    EXPECT_GT(settled_ticks, 200 * count / 10) << count << " bodies";
+    EXPECT_LT(settled_ticks, 200 * count * 9 / 10) << count << " bodies";
   }
 }
 

@@ -1,7 +1,9 @@
 #include "mcswarm/robot/swarm_body.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "mcswarm/core/assert.hpp"
 #include "mcswarm/core/tick.hpp"
@@ -31,19 +33,36 @@ bool any_contact_possible(const PiPuckSpec& spec, const StaticScene& scene, std:
   return false;
 }
 
+/// Whether two velocity states are the same bits (a servo that maps a state to itself is settled).
+bool same_velocities(const BodyState& a, const BodyState& b) {
+  return std::bit_cast<std::uint64_t>(a.velocity.x) == std::bit_cast<std::uint64_t>(b.velocity.x) &&
+         std::bit_cast<std::uint64_t>(a.velocity.y) == std::bit_cast<std::uint64_t>(b.velocity.y) &&
+         std::bit_cast<std::uint64_t>(a.angular_velocity) == std::bit_cast<std::uint64_t>(b.angular_velocity);
+}
+
 /// One tick of a small swarm in which nothing can touch anything (the usual tick of the paper's
 /// swarm): each body runs all its sub-steps in one go with its state in registers, which for a few
 /// bodies costs less than gathering them into the arrays of advance_free. The same formulas, so the
 /// same bits.
+///
+/// The servos are a function of the velocities and the tick's fixed targets alone, so once a
+/// sub-step's servos leave the velocities as they were (bit for bit: usually from the first or
+/// second sub-step on, as the targets change little from tick to tick), every later sub-step's
+/// servos would too, and only the pose still moves.
 void advance_small_free_swarm(const PiPuckSpec& spec, const Substep& substep, std::span<BodyState> bodies,
                               std::span<const WheelCommand> commands) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     BodyState body = bodies[i];
     const MotionTargets targets = motion_targets(spec, body.pose.yaw, commands[i]);
-    for (int s = 0; s < spec.physics_substeps; ++s) {
+    int s = 0;
+    while (s < spec.physics_substeps) {
       integrate_pose(body, substep);
+      ++s;
+      const BodyState before = body;
       apply_servos(body, targets, substep);
+      if (same_velocities(before, body)) break;
     }
+    for (; s < spec.physics_substeps; ++s) integrate_pose(body, substep);
     bodies[i] = body;
   }
 }
