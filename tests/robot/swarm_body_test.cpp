@@ -108,8 +108,8 @@ TEST(AdvanceBodies, FreeMotionIsTheSubStepOrderBitForBit) {
   // Without possible contacts advance_bodies runs each body's sub-steps in one go, and stops
   // evaluating a body's servos once they leave its velocities unchanged; the result must be that of
   // the documented order (all bodies integrate, then all servos, per sub-step), bit for bit (signed
-  // zeros included). 10 bodies take the small-swarm path (each body in registers), 30 the general
-  // one (the free bodies' arrays, with the branch-free formulas of motion.hpp). A command is held
+  // zeros included). 10 bodies take the small-swarm path (no broadphase grid), 30 the general one
+  // (the grid finds that none can touch anything). A command is held
   // for 1-4 ticks, so that servos settle within ticks as well as saturate; a sixth of the commands
   // stop the body (zero speed: targets of signed zeros).
   const StaticScene scene(walled_arena());

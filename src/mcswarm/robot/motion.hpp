@@ -21,7 +21,6 @@
 // contact resolution (contacts.hpp) between them.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -69,38 +68,13 @@ struct Substep {
 };
 [[nodiscard]] Substep substep_of(const PiPuckSpec& spec);
 
-// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline. The
-// three formulas below are the same arithmetic without branches, which advance_bodies applies to
-// many free bodies at once (in vector registers; a branch on whether a servo saturates would be
-// mispredicted whenever the robots' manoeuvres change); integrate_pose and apply_servos, which work
-// on one body at a time, keep the branches, which execute fewer instructions. Both give the same
-// bits (tests/robot/swarm_body_test.cpp, FreeMotionIsTheSubStepOrderBitForBit).
-
-/// The heading after turning at `angular_velocity` for `seconds`, brought back into (-pi, pi] by one
-/// conditional turn (a sub-step turns by far less than a full turn), without a call to remainder().
-[[nodiscard]] inline double integrated_yaw(double yaw, double angular_velocity, double seconds) {
-  const double turned = yaw + angular_velocity * seconds;
-  return turned > std::numbers::pi ? turned - 2.0 * std::numbers::pi
-                                   : (turned <= -std::numbers::pi ? turned + 2.0 * std::numbers::pi : turned);
-}
-
-/// The factor by which the linear servo scales a velocity change of squared length `length_squared`:
-/// the clamp applies to the length of the 2-D change, so limit / length beyond the limit, and 1
-/// (x * 1 is exactly x) within it.
-[[nodiscard]] inline double servo_scale(double length_squared, double limit) {
-  return length_squared > limit * limit ? limit / std::sqrt(length_squared) : 1.0;
-}
-
-/// The angular servo's change: the difference to the target, clamped to +-limit.
-[[nodiscard]] inline double angular_servo_change(double difference, double limit) {
-  return std::clamp(difference, -limit, limit);
-}
+// The two parts of a sub-step run 50 times per robot per simulated second, so they are inline.
 
 /// First part of a sub-step: move the body with its current velocities.
 inline void integrate_pose(BodyState& body, const Substep& substep) {
   body.pose.position += body.velocity * substep.seconds;
-  // integrated_yaw with a branch: for one body at a time, the rarely taken branch costs fewer
-  // instructions than the selects (the same values).
+  // Back into (-pi, pi] by one conditional turn (a sub-step turns by far less than a full turn),
+  // without a call to remainder().
   double yaw = body.pose.yaw + body.angular_velocity * substep.seconds;
   if (yaw > std::numbers::pi) yaw -= 2.0 * std::numbers::pi;
   else if (yaw <= -std::numbers::pi) yaw += 2.0 * std::numbers::pi;
@@ -109,8 +83,8 @@ inline void integrate_pose(BodyState& body, const Substep& substep) {
 
 /// Last part of a sub-step: the servos pull the velocities towards the targets, within their limits.
 inline void apply_servos(BodyState& body, const MotionTargets& targets, const Substep& substep) {
-  // servo_scale and angular_servo_change with branches, as in integrate_pose (the same values:
-  // scaling by 1 changes nothing, and copysign(limit, change) is the clamp beyond the limit).
+  // The linear servo clamps the length of the 2-D change; the angular one clamps the change to
+  // +-limit (copysign(limit, change) beyond the limit).
   Vec2 change = targets.velocity - body.velocity;
   const double limit = substep.max_velocity_change;
   const double length_squared = squared_norm(change);

@@ -40,87 +40,29 @@ bool same_velocities(const BodyState& a, const BodyState& b) {
          std::bit_cast<std::uint64_t>(a.angular_velocity) == std::bit_cast<std::uint64_t>(b.angular_velocity);
 }
 
-/// One tick of a small swarm in which nothing can touch anything (the usual tick of the paper's
-/// swarm): each body runs all its sub-steps in one go with its state in registers, which for a few
-/// bodies costs less than gathering them into the arrays of advance_free. The same formulas, so the
-/// same bits.
+/// One tick of a body that cannot touch anything: all its sub-steps in one go, with its state in
+/// registers (the formulas of motion.hpp in the order of the header comment, so the same bits).
 ///
 /// The servos are a function of the velocities and the tick's fixed targets alone, so once a
 /// sub-step's servos leave the velocities as they were (bit for bit: usually from the first or
 /// second sub-step on, as the targets change little from tick to tick), every later sub-step's
 /// servos would too, and only the pose still moves.
-void advance_small_free_swarm(const PiPuckSpec& spec, const Substep& substep, std::span<BodyState> bodies,
-                              std::span<const WheelCommand> commands) {
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    BodyState body = bodies[i];
-    const MotionTargets targets = motion_targets(spec, body.pose.yaw, commands[i]);
-    int s = 0;
-    while (s < spec.physics_substeps) {
-      integrate_pose(body, substep);
-      ++s;
-      const BodyState before = body;
-      apply_servos(body, targets, substep);
-      if (same_velocities(before, body)) break;
-    }
-    for (; s < spec.physics_substeps; ++s) integrate_pose(body, substep);
-    bodies[i] = body;
+void advance_free_body(const PiPuckSpec& spec, const Substep& substep, BodyState& state, WheelCommand command) {
+  BodyState body = state;
+  const MotionTargets targets = motion_targets(spec, body.pose.yaw, command);
+  int s = 0;
+  while (s < spec.physics_substeps) {
+    integrate_pose(body, substep);
+    ++s;
+    const BodyState before = body;
+    apply_servos(body, targets, substep);
+    if (same_velocities(before, body)) break;
   }
-}
-
-/// One tick of the bodies that cannot touch anything: they do not interact, so all their sub-steps
-/// run without contact passes, quantity by quantity over all of them (the formulas of motion.hpp,
-/// in the order of integrate_pose and apply_servos).
-void advance_free(const PiPuckSpec& spec, const Substep& substep, std::size_t count, double* __restrict x,
-                  double* __restrict y, double* __restrict yaw, double* __restrict vx, double* __restrict vy,
-                  double* __restrict angular, const double* __restrict target_vx, const double* __restrict target_vy,
-                  const double* __restrict target_angular) {
-  const double seconds = substep.seconds;
-  const double limit = substep.max_velocity_change;
-  const double angular_limit = substep.max_angular_velocity_change;
-  for (int s = 0; s < spec.physics_substeps; ++s) {
-    for (std::size_t i = 0; i < count; ++i) {
-      x[i] += vx[i] * seconds;
-      y[i] += vy[i] * seconds;
-      yaw[i] = integrated_yaw(yaw[i], angular[i], seconds);
-      const double change_x = target_vx[i] - vx[i];
-      const double change_y = target_vy[i] - vy[i];
-      const double scale = servo_scale(change_x * change_x + change_y * change_y, limit);
-      vx[i] += change_x * scale;
-      vy[i] += change_y * scale;
-      angular[i] += angular_servo_change(target_angular[i] - angular[i], angular_limit);
-    }
-  }
+  for (; s < spec.physics_substeps; ++s) integrate_pose(body, substep);
+  state = body;
 }
 
 }  // namespace
-
-void PhysicsScratch::FreeBodies::clear(std::size_t capacity) {
-  count = 0;
-  if (index.size() >= capacity) return;
-  index.resize(capacity);
-  for (std::vector<double>* v : {&x, &y, &yaw, &vx, &vy, &angular, &target_vx, &target_vy, &target_angular})
-    v->resize(capacity);
-}
-
-void PhysicsScratch::FreeBodies::add(std::uint32_t body_index, const BodyState& body, const MotionTargets& targets) {
-  MCSWARM_ASSERT(count < index.size(), "more free bodies than clear() made room for");
-  const std::size_t k = count++;
-  index[k] = body_index;
-  x[k] = body.pose.position.x;
-  y[k] = body.pose.position.y;
-  yaw[k] = body.pose.yaw;
-  vx[k] = body.velocity.x;
-  vy[k] = body.velocity.y;
-  angular[k] = body.angular_velocity;
-  target_vx[k] = targets.velocity.x;
-  target_vy[k] = targets.velocity.y;
-  target_angular[k] = targets.angular_velocity;
-}
-
-void PhysicsScratch::FreeBodies::store(std::span<BodyState> bodies) const {
-  for (std::size_t k = 0; k < count; ++k)
-    bodies[index[k]] = BodyState{.pose = {{x[k], y[k]}, yaw[k]}, .velocity = {vx[k], vy[k]}, .angular_velocity = angular[k]};
-}
 
 void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<BodyState> bodies,
                     std::span<const WheelCommand> commands, PhysicsScratch& scratch) {
@@ -130,8 +72,9 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
                    "wheel command beyond max_wheel_speed (the controller must cap it)");
   }
   const double reach = broadphase_reach(spec, bodies);
+  const Substep substep = substep_of(spec);
   if (bodies.size() <= BodyGrid::kAllPairsUpTo && !any_contact_possible(spec, scene, bodies, reach)) {
-    advance_small_free_swarm(spec, substep_of(spec), bodies, commands);
+    for (std::size_t i = 0; i < bodies.size(); ++i) advance_free_body(spec, substep, bodies[i], commands[i]);
     return;
   }
 
@@ -160,17 +103,8 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
     static_shapes.push_back(near);
   }
 
-  const Substep substep = substep_of(spec);
-  PhysicsScratch::FreeBodies& free = scratch.free_;
-  free.clear(bodies.size());
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    if (member_of[i] != kFree) continue;
-    free.add(static_cast<std::uint32_t>(i), bodies[i], motion_targets(spec, bodies[i].pose.yaw, commands[i]));
-  }
-  advance_free(spec, substep, free.count, free.x.data(), free.y.data(), free.yaw.data(), free.vx.data(),
-               free.vy.data(), free.angular.data(), free.target_vx.data(), free.target_vy.data(),
-               free.target_angular.data());
-  free.store(bodies);
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (member_of[i] == kFree) advance_free_body(spec, substep, bodies[i], commands[i]);
   if (members.empty()) return;
 
   // The contact group, sub-step by sub-step in the order of the header comment. The motion targets

@@ -12,11 +12,11 @@
 // The reach is twice the distance the fastest body (or the fastest possible command) covers in one
 // tick plus 1 mm, which is far more than any body can move, since contacts only ever average or
 // remove velocity. Only the robots that could touch something go through the sub-steps above
-// together; every other robot cannot interact with anything, so the free robots' sub-steps run on
-// their own, in arrays of each quantity that the compiler processes two robots at a time (the same
-// operations on the same values, motion.hpp). A robot in open space
-// thus costs one clearance look-up and its share of the grid per tick, and then only its own free
-// motion, however many robots there are.
+// together; every other robot cannot interact with anything, so a free robot runs all its sub-steps
+// on its own, with its state in registers (the same operations on the same values), and skips its
+// servos from the first sub-step that leaves its velocities unchanged (every later one would do the
+// same: they depend on nothing else). A robot in open space thus costs one clearance look-up and
+// its share of the grid per tick, and then only its own free motion, however many robots there are.
 //
 // The scratch memory of the broadphase and the contact passes lives in a `PhysicsScratch` kept from
 // tick to tick, so that a tick does not allocate once the buffers have reached their high-water
@@ -43,19 +43,7 @@ class PhysicsScratch {
  private:
   friend void advance_bodies(const PiPuckSpec&, const StaticScene&, std::span<BodyState>, std::span<const WheelCommand>,
                              PhysicsScratch&);
-  /// The bodies that cannot touch anything this tick, one array per quantity, so that their sub-steps
-  /// run over all of them at once (the compiler turns that loop into vector operations).
-  struct FreeBodies {
-    std::size_t count = 0;  ///< entries in use; the arrays are at least this long
-    std::vector<std::uint32_t> index;
-    std::vector<double> x, y, yaw, vx, vy, angular, target_vx, target_vy, target_angular;
-    /// Empties the set and makes room for up to `capacity` bodies.
-    void clear(std::size_t capacity);
-    void add(std::uint32_t body_index, const BodyState& body, const MotionTargets& targets);
-    void store(std::span<BodyState> bodies) const;
-  };
   BodyGrid grid_;
-  FreeBodies free_;
   std::vector<BodyPair> pairs_;            ///< body pairs that may touch, then the same as entries of members_
   std::vector<std::int32_t> member_of_;    ///< per body: its entry in members_, or -1
   std::vector<std::uint32_t> members_;     ///< the bodies that may touch something
