@@ -40,26 +40,33 @@ bool same_velocities(const BodyState& a, const BodyState& b) {
          std::bit_cast<std::uint64_t>(a.angular_velocity) == std::bit_cast<std::uint64_t>(b.angular_velocity);
 }
 
-/// One tick of a body that cannot touch anything: all its sub-steps in one go, with its state in
-/// registers (the formulas of motion.hpp in the order of the header comment, so the same bits).
+/// One tick of the bodies that cannot touch anything (those for which `is_free(i)`): each runs all
+/// its sub-steps on its own, with its state in registers (the formulas of motion.hpp in the order of
+/// the header comment, so the same bits). A template over the test, so that each caller's loop has
+/// the sub-steps inlined.
 ///
 /// The servos are a function of the velocities and the tick's fixed targets alone, so once a
 /// sub-step's servos leave the velocities as they were (bit for bit: usually from the first or
 /// second sub-step on, as the targets change little from tick to tick), every later sub-step's
 /// servos would too, and only the pose still moves.
-void advance_free_body(const PiPuckSpec& spec, const Substep& substep, BodyState& state, WheelCommand command) {
-  BodyState body = state;
-  const MotionTargets targets = motion_targets(spec, body.pose.yaw, command);
-  int s = 0;
-  while (s < spec.physics_substeps) {
-    integrate_pose(body, substep);
-    ++s;
-    const BodyState before = body;
-    apply_servos(body, targets, substep);
-    if (same_velocities(before, body)) break;
+template <class IsFree>
+void advance_free_bodies(const PiPuckSpec& spec, const Substep& substep, std::span<BodyState> bodies,
+                         std::span<const WheelCommand> commands, IsFree is_free) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (!is_free(i)) continue;
+    BodyState body = bodies[i];
+    const MotionTargets targets = motion_targets(spec, body.pose.yaw, commands[i]);
+    int s = 0;
+    while (s < spec.physics_substeps) {
+      integrate_pose(body, substep);
+      ++s;
+      const BodyState before = body;
+      apply_servos(body, targets, substep);
+      if (same_velocities(before, body)) break;
+    }
+    for (; s < spec.physics_substeps; ++s) integrate_pose(body, substep);
+    bodies[i] = body;
   }
-  for (; s < spec.physics_substeps; ++s) integrate_pose(body, substep);
-  state = body;
 }
 
 }  // namespace
@@ -74,7 +81,7 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
   const double reach = broadphase_reach(spec, bodies);
   const Substep substep = substep_of(spec);
   if (bodies.size() <= BodyGrid::kAllPairsUpTo && !any_contact_possible(spec, scene, bodies, reach)) {
-    for (std::size_t i = 0; i < bodies.size(); ++i) advance_free_body(spec, substep, bodies[i], commands[i]);
+    advance_free_bodies(spec, substep, bodies, commands, [](std::size_t) { return true; });
     return;
   }
 
@@ -103,8 +110,7 @@ void advance_bodies(const PiPuckSpec& spec, const StaticScene& scene, std::span<
     static_shapes.push_back(near);
   }
 
-  for (std::size_t i = 0; i < bodies.size(); ++i)
-    if (member_of[i] == kFree) advance_free_body(spec, substep, bodies[i], commands[i]);
+  advance_free_bodies(spec, substep, bodies, commands, [&](std::size_t i) { return member_of[i] == kFree; });
   if (members.empty()) return;
 
   // The contact group, sub-step by sub-step in the order of the header comment. The motion targets
