@@ -52,8 +52,11 @@ void ExplorerController::step(const Perception& in, ControlOutput& out) {
 
   // 2. Obstacles seen by the rangefinders (most steps see none, and skip the call).
   bool clear = true;
-  if (std::any_of(in.ranges.begin(), in.ranges.end(), [&](double r) { return r < settings_.obstacle_range; }))
-    mark_occupied_from_ranges(in, cur, clear, out);
+  // Every reading is compared (no early exit), which the compiler does several at a time: most
+  // steps see nothing, and then all eight must be looked at anyway.
+  bool any_hit = false;
+  for (const double range : in.ranges) any_hit |= range < settings_.obstacle_range;
+  if (any_hit) mark_occupied_from_ranges(in, cur, clear, out);
 
   // 3. Very stuck: give the goal up for good. The re-plan is centred on the blacklisted goal (its
   //    own score is now -DBL_MAX), so the new goal is one of its neighbours; it is not marked Occupied.
