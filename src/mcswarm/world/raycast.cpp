@@ -111,9 +111,12 @@ StaticScene::StaticScene(const Arena& arena) {
   for (const Obstacle& obstacle : arena.obstacles)
     shapes_.push_back(std::visit([](const auto& o) { return StaticShape::from(o); }, obstacle));
   bounds_.reserve(count);
+  reach_bounds_.reserve(count);
+  const Vec2 slack{kBoundsSlack, kBoundsSlack};
   for (const StaticShape& shape : shapes_) {
     const Vec2 e = bounding_half_extent(shape);
     bounds_.push_back({shape.centre - e, shape.centre + e});
+    reach_bounds_.push_back({bounds_.back().lo - slack, bounds_.back().hi + slack});
   }
   if (shapes_.empty()) return;
 

@@ -301,9 +301,8 @@ class StaticScene {
   /// Whether `query` and the bounding rectangle of shape `i` are more than kBoundsSlack apart, so
   /// that no exact test can find the shape within `query`.
   [[nodiscard]] bool apart(std::size_t i, const Bounds& query) const {
-    const Bounds& b = bounds_[i];
-    return query.lo.x > b.hi.x + kBoundsSlack || query.hi.x < b.lo.x - kBoundsSlack ||
-           query.lo.y > b.hi.y + kBoundsSlack || query.hi.y < b.lo.y - kBoundsSlack;
+    const Bounds& b = reach_bounds_[i];
+    return query.lo.x > b.hi.x || query.hi.x < b.lo.x || query.lo.y > b.hi.y || query.hi.y < b.lo.y;
   }
   /// Casts the ray (whose bounding rectangle is `ray`) at `candidates`, keeping in `first` the
   /// nearest hit within `limit` so far (on an exact tie the lower index, in whatever order the
@@ -348,6 +347,7 @@ class StaticScene {
   std::vector<StaticShape> shapes_;
   std::size_t wall_count_ = 0;  ///< shapes_[0, wall_count_) are walls
   std::vector<Bounds> bounds_;  ///< per shape: its bounding rectangle
+  std::vector<Bounds> reach_bounds_;  ///< per shape: bounds_ grown by kBoundsSlack on every side (for apart)
   Vec2 grid_origin_;          ///< lower-left corner of bin (0, 0), m
   std::ptrdiff_t columns_ = 0;///< bins along x
   std::ptrdiff_t rows_ = 0;   ///< bins along y
