@@ -22,9 +22,11 @@
 #include <cfloat>
 #include <cstdint>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "mcswarm/core/error.hpp"
+#include "mcswarm/core/random.hpp"
 
 namespace mcswarm {
 namespace {
@@ -339,6 +341,37 @@ TEST(KnownRobots, HoldsAsManyRobotsAsASwarmHas) {
   robots.update({NodeId(3), {1, 1}, {2, 2}});  // an update of a known one
   EXPECT_EQ(robots.size(), 1024U);
   EXPECT_EQ(robots.find(NodeId(3))->target, (CellIndex{2, 2}));
+}
+
+TEST(KnownRobots, AgreesWithAMapOverRandomUpdates) {
+  // Robots heard of in a random order, often again with the same or a new message: the entries
+  // are always those of a std::map by id, find() finds exactly them, and the version changes
+  // exactly when an update changes the entries.
+  RandomStream random(7, StreamKind::kController);
+  KnownRobots robots;
+  std::map<std::uint16_t, KnownRobot> expected;
+  for (int step = 0; step < 20000; ++step) {
+    const auto id = static_cast<std::uint16_t>(random.below(step < 10000 ? 300 : 1024));
+    const KnownRobot robot{NodeId(id), {static_cast<int>(random.below(3)), 0}, {static_cast<int>(random.below(3)), 1}};
+    const auto before = robots.version();
+    const auto known = expected.find(id);
+    const bool changes = known == expected.end() || known->second != robot;
+    robots.update(robot);
+    expected[id] = robot;
+    ASSERT_EQ(robots.version() != before, changes) << "step " << step;
+    if (step % 97 != 0) continue;
+    ASSERT_EQ(robots.size(), expected.size());
+    std::size_t k = 0;
+    for (const auto& [expected_id, entry] : expected) ASSERT_EQ(robots.entries()[k++], entry);
+    for (std::uint16_t probe = 0; probe < 1100; ++probe) {
+      const KnownRobot* found = robots.find(NodeId(probe));
+      const auto it = expected.find(probe);
+      ASSERT_EQ(found != nullptr, it != expected.end()) << "id " << probe;
+      if (found != nullptr) {
+        ASSERT_EQ(*found, it->second);
+      }
+    }
+  }
 }
 
 TEST(CellSet, InsertAndContains) {
