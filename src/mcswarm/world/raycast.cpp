@@ -110,13 +110,16 @@ StaticScene::StaticScene(const Arena& arena) {
   wall_count_ = arena.walls.size();
   for (const Obstacle& obstacle : arena.obstacles)
     shapes_.push_back(std::visit([](const auto& o) { return StaticShape::from(o); }, obstacle));
-  bounds_.reserve(count);
+  // Each shape's bounding rectangle, for building the bins and the clearance grid; the queries keep
+  // it grown by the slack of their `apart` test.
+  std::vector<Bounds> bounds;
+  bounds.reserve(count);
   reach_bounds_.reserve(count);
   const Vec2 slack{kBoundsSlack, kBoundsSlack};
   for (const StaticShape& shape : shapes_) {
     const Vec2 e = bounding_half_extent(shape);
-    bounds_.push_back({shape.centre - e, shape.centre + e});
-    reach_bounds_.push_back({bounds_.back().lo - slack, bounds_.back().hi + slack});
+    bounds.push_back({shape.centre - e, shape.centre + e});
+    reach_bounds_.push_back({bounds.back().lo - slack, bounds.back().hi + slack});
   }
   if (shapes_.empty()) return;
 
@@ -125,7 +128,7 @@ StaticScene::StaticScene(const Arena& arena) {
   const Vec2 margin{kBinMargin, kBinMargin};
   Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   Vec2 hi = -lo;
-  for (const Bounds& b : bounds_) {
+  for (const Bounds& b : bounds) {
     lo = {std::min(lo.x, b.lo.x - margin.x), std::min(lo.y, b.lo.y - margin.y)};
     hi = {std::max(hi.x, b.hi.x + margin.x), std::max(hi.y, b.hi.y + margin.y)};
   }
@@ -168,8 +171,8 @@ StaticScene::StaticScene(const Arena& arena) {
   const double half_diagonal = 0.5 * std::sqrt(2.0) * kCellSize;
   clearance_.assign(static_cast<std::size_t>(clearance_columns_ * clearance_rows_), kMaxNearRadius);
   for (std::size_t i = 0; i < shapes_.size(); ++i) {
-    const Vec2 lo_corner = bounds_[i].lo - margin;
-    const Vec2 hi_corner = bounds_[i].hi + margin;
+    const Vec2 lo_corner = bounds[i].lo - margin;
+    const Vec2 hi_corner = bounds[i].hi + margin;
     const std::ptrdiff_t column_lo = cell_index(lo_corner.x, grid_origin_.x, kClearanceCellsPerMetre, clearance_columns_);
     const std::ptrdiff_t column_hi = cell_index(hi_corner.x, grid_origin_.x, kClearanceCellsPerMetre, clearance_columns_);
     const std::ptrdiff_t row_lo = cell_index(lo_corner.y, grid_origin_.y, kClearanceCellsPerMetre, clearance_rows_);

@@ -346,8 +346,7 @@ class StaticScene {
 
   std::vector<StaticShape> shapes_;
   std::size_t wall_count_ = 0;  ///< shapes_[0, wall_count_) are walls
-  std::vector<Bounds> bounds_;  ///< per shape: its bounding rectangle
-  std::vector<Bounds> reach_bounds_;  ///< per shape: bounds_ grown by kBoundsSlack on every side (for apart)
+  std::vector<Bounds> reach_bounds_;  ///< per shape: its bounding rectangle grown by kBoundsSlack on every side
   Vec2 grid_origin_;          ///< lower-left corner of bin (0, 0), m
   std::ptrdiff_t columns_ = 0;///< bins along x
   std::ptrdiff_t rows_ = 0;   ///< bins along y
