@@ -20,7 +20,7 @@ endforeach()
 # Tests of the command-line program itself (tests/cli/*_test.cpp) run the built binary, or its parser.
 file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
 if(_cli_tests)
-  add_executable(cli_tests ${_cli_tests})
+  add_executable(cli_tests ${_cli_tests} cli/scratch_cleanup.cpp)
   # The program's own objects too, for the tests that call its parser in-process (run_cli).
   target_link_libraries(cli_tests PRIVATE mcswarm_cli_objects GTest::gtest GTest::gmock GTest::gtest_main
                                           nlohmann_json::nlohmann_json)

@@ -3,7 +3,8 @@
 //
 // CLI tests exercise the real binary (MCSWARM_CLI_PATH) through /bin/sh, with stdout and stderr sent
 // to two fresh temporary files, so the test sees exactly what a user's terminal or script would.
-// Header only; POSIX.
+// Also the tests' scratch files and folders, which scratch_cleanup.cpp removes when a test passes.
+// POSIX.
 #pragma once
 
 #include <stdlib.h>    // mkstemp
@@ -18,6 +19,9 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 namespace mcswarm::test {
 
@@ -49,7 +53,7 @@ inline std::string shell_quote(std::string_view text) {
 }
 
 /// A new empty file in the temporary directory, named from `stem`; the caller removes it.
-inline std::filesystem::path make_temp_file(std::string_view stem) {
+inline std::filesystem::path unique_temp_file(std::string_view stem) {
   std::string pattern = (std::filesystem::temp_directory_path() / (std::string(stem) + "-XXXXXX")).string();
   const int fd = mkstemp(pattern.data());
   if (fd < 0) throw std::runtime_error("cannot create a temporary file from " + pattern);
@@ -57,10 +61,41 @@ inline std::filesystem::path make_temp_file(std::string_view stem) {
   return pattern;
 }
 
+/// A file or folder a test made in the temporary directory, and whether it was made by a test
+/// (rather than by a suite's SetUpTestSuite, for all of the suite's tests).
+struct ScratchPath {
+  std::filesystem::path path;
+  bool made_by_test = true;
+};
+
+/// Every scratch path not yet cleaned up. scratch_cleanup.cpp removes a test's paths when the
+/// test passes and a suite's when the suite passes, and keeps (and names) them when it fails, so a
+/// passing `make test` leaves the temporary directory as it found it and a failure can be looked at.
+inline std::vector<ScratchPath>& scratch_paths() {
+  static std::vector<ScratchPath> paths;
+  return paths;
+}
+
+/// A new empty file in the temporary directory, named from `stem`: removed when the test passes.
+inline std::filesystem::path make_temp_file(std::string_view stem) {
+  auto path = unique_temp_file(stem);
+  scratch_paths().push_back({path, ::testing::UnitTest::GetInstance()->current_test_info() != nullptr});
+  return path;
+}
+
+/// A new empty folder in the temporary directory, named from `stem`: removed with everything in it
+/// when the test (or, made in SetUpTestSuite, the suite) passes.
+inline std::filesystem::path fresh_dir(std::string_view stem) {
+  auto path = make_temp_file(stem);
+  std::filesystem::remove(path);
+  std::filesystem::create_directories(path);
+  return path;
+}
+
 /// Runs `command_line` with /bin/sh and collects its exit code, stdout and stderr.
 inline CliResult run_command(const std::string& command_line) {
-  const auto out_path = make_temp_file("mcswarm-cli-out");
-  const auto err_path = make_temp_file("mcswarm-cli-err");
+  const auto out_path = unique_temp_file("mcswarm-cli-out");
+  const auto err_path = unique_temp_file("mcswarm-cli-err");
   const std::string redirected = command_line + " >" + shell_quote(out_path.string()) + " 2>" +
                                  shell_quote(err_path.string()) + " </dev/null";
   const int status = std::system(redirected.c_str());

@@ -24,7 +24,7 @@ namespace mcswarm::test {
 class Background {
  public:
   explicit Background(const std::string& command_line)
-      : out_(make_temp_file("mcswarm-bg-out")), err_(make_temp_file("mcswarm-bg-err")) {
+      : out_(unique_temp_file("mcswarm-bg-out")), err_(unique_temp_file("mcswarm-bg-err")) {
     pid_ = fork();
     if (pid_ == 0) {
       setsid();
@@ -130,14 +130,6 @@ inline bool wait_until(const std::function<bool()>& condition, double seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return true;
-}
-
-/// A fresh empty directory in the temporary directory (left for inspection).
-inline std::filesystem::path fresh_dir(std::string_view stem) {
-  auto path = make_temp_file(stem);
-  std::filesystem::remove(path);
-  std::filesystem::create_directories(path);
-  return path;
 }
 
 /// runs.csv and series.csv of `mcswarm export --db DB --csv DIR`, concatenated.

@@ -27,13 +27,6 @@ key = "experiment.seed"
 range = [4, 5]
 )";
 
-std::filesystem::path fresh_dir(std::string_view stem) {
-  auto path = make_temp_file(stem);
-  std::filesystem::remove(path);
-  std::filesystem::create_directories(path);
-  return path;
-}
-
 /// A store with the 4 runs of kStudy.
 std::filesystem::path stored_study(const std::filesystem::path& dir) {
   std::ofstream(dir / "study.toml") << kStudy;
