@@ -1,6 +1,7 @@
 // Tests of analysis/attempt_distribution: the closed forms checked by hand (one pair of nodes,
 // perfect links, every link at one p: the (p^2)^9 single-attempt confirmation and the geometric
-// attempt counts), a K-of-M case against brute-force enumeration, and the moments.
+// attempt counts), K-of-M cases against brute-force enumeration (counted from either side) and
+// against a binomial tail at the largest network's peer count, and the moments.
 #include "mcswarm/analysis/attempt_distribution.hpp"
 
 #include <gtest/gtest.h>
@@ -84,6 +85,56 @@ TEST(AttemptDistribution, SomeOfThePeersAgainstEnumeration) {
   double total = 0.0;
   for (std::uint32_t r = 1; r < t.tabulated(); ++r) total += t.probability(r);
   EXPECT_NEAR(total, 1.0, 1e-14);
+}
+
+/// P(T > r) by summing over every set of peers that may have acked after r transmissions.
+double unconfirmed_by_enumeration(const std::vector<double>& q, std::uint32_t target_acks, int r) {
+  double unconfirmed = 0.0;
+  for (unsigned set = 0; set < (1u << q.size()); ++set) {
+    double p = 1.0;
+    std::uint32_t acked = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double not_yet = power(1.0 - q[i], r);
+      const bool in = ((set >> i) & 1u) != 0;
+      p *= in ? 1.0 - not_yet : not_yet;
+      acked += in ? 1 : 0;
+    }
+    if (acked < target_acks) unconfirmed += p;
+  }
+  return unconfirmed;
+}
+
+TEST(AttemptDistribution, EitherSideOfTheCountAgreesWithEnumeration) {
+  // 14 peers: 4 of them needed counts the acked peers (up to 3), 12 of them the un-acked (up to 2).
+  std::vector<double> q;
+  for (int i = 0; i < 14; ++i) q.push_back(0.05 + 0.06 * i);
+  for (const std::uint32_t target : {1u, 4u, 7u, 8u, 12u, 14u}) {
+    const AttemptDistribution t(q, target);
+    for (int r = 0; r <= 10; ++r) {
+      const double exact = unconfirmed_by_enumeration(q, target, r);
+      EXPECT_NEAR(t.survival(r), exact, 1e-14) << target << " " << r;
+      EXPECT_NEAR(unconfirmed_after(q, target, static_cast<std::uint32_t>(r)), exact, 1e-14) << target << " " << r;
+    }
+  }
+}
+
+TEST(AttemptDistribution, NineOfTheLargestNetworksPeers) {
+  // kMaxPeers peers alike: after r transmissions each has acked with a = 1 - (1 - q)^r, and the
+  // message is unconfirmed while fewer than 9 have: a binomial tail, summed here term by term.
+  const std::size_t peers = kMaxPeers;
+  const double q = 0.002;  // peers far away: few acks per transmission
+  const AttemptDistribution t(std::vector<double>(peers, q), 9);
+  for (const int r : {1, 2, 5, 10}) {
+    const long double a = 1.0L - std::pow(1.0L - q, r);
+    long double term = std::pow(1.0L - a, static_cast<long double>(peers));  // j = 0
+    long double tail = 0.0L;
+    for (int j = 0; j < 9; ++j) {
+      tail += term;
+      term *= static_cast<long double>(peers - j) / (j + 1) * a / (1.0L - a);
+    }
+    EXPECT_NEAR(t.survival(r) / static_cast<double>(tail), 1.0, 1e-12) << r;
+    EXPECT_EQ(unconfirmed_after(std::vector<double>(peers, q), 9, static_cast<std::uint32_t>(r)), t.survival(r)) << r;
+  }
 }
 
 TEST(AttemptDistribution, SmallTailsKeepTheirRelativePrecision) {

@@ -170,12 +170,11 @@ TEST(PredictiveCohesion, BindToRadioRefusesWhatItCannotPredict) {
   EXPECT_NE(failure_of([&] { (void)bind_to_radio(PredictiveCohesion{}, custom, MixedCriticalitySettings{}, 10); })
                 .find("distance only"),
             std::string::npos);
-  // A swarm larger than the prediction's peers is refused before the run, not at a decision.
+  // Every swarm size a run takes: the largest binds and predicts over all its peers.
   MixedCriticalitySettings paper;
   paper.buffers = {{.name = "position", .criticality = Criticality::kHi, .ttl = Ticks(60), .target_acks = 9}};
-  EXPECT_NO_THROW((void)bind_to_radio(PredictiveCohesion{}, PerfectLink{}, paper, analysis::kMaxPeers + 1));
-  EXPECT_EQ(failure_of([&] { (void)bind_to_radio(PredictiveCohesion{}, PerfectLink{}, paper, 70); }),
-            "explorer.cohesion = \"predictive\" predicts over at most 64 peers, so it takes at most 65 robots, not 70");
+  const CohesionPolicy bound = bind_to_radio(PredictiveCohesion{}, PerfectLink{}, paper, kMaxRadioNodes);
+  EXPECT_EQ(std::get<PredictiveCohesion>(bound).prediction.table_length, kMaxRadioNodes);
 }
 
 TEST(CohesionPolicies, TableHasUniqueNamesAndAliasesInVariantOrder) {

@@ -15,7 +15,10 @@ constexpr std::uint32_t kMaxTabulated = 65536;
 // The two tails of the number of peers that have not acked, given each peer's probability
 // `unacked[i]` of not having acked: confirmed = P(count <= peers - target_acks), unconfirmed =
 // P(count > peers - target_acks). A dynamic programme over the peers in which every term is a
-// product of probabilities, so neither tail is computed as 1 minus the other.
+// product of probabilities, so neither tail is computed as 1 minus the other. It counts whichever
+// side needs the shorter table: the un-acked peers up to the `peers - target_acks` a confirmation
+// tolerates (9 of 9 peers: none), or the acked ones up to target_acks - 1 (9 of 999), so its cost
+// is peers * (1 + the smaller of the two), at most peers * (1 + (peers - 1) / 2).
 struct Tails {
   double confirmed = 0.0;
   double unconfirmed = 0.0;
@@ -23,20 +26,25 @@ struct Tails {
 
 Tails ack_tails(std::span<const double> unacked, std::uint32_t target_acks) {
   MCSWARM_ASSERT(unacked.size() <= kMaxPeers && target_acks >= 1 && target_acks <= unacked.size(),
-                 "1 <= target_acks <= peers <= 64");
+                 "1 <= target_acks <= peers <= kMaxPeers");
   const std::size_t allowed = unacked.size() - target_acks;  // un-acked peers a confirmation tolerates
-  std::array<double, kMaxPeers + 1> count{};                   // count[c] = P(c peers un-acked so far)
+  const bool count_acked = target_acks - 1 < allowed;
+  const std::size_t cap = count_acked ? target_acks - 1 : allowed;  // allowed + target_acks - 1 = peers - 1
+  std::array<double, kMaxPeers / 2 + 1> count;  // count[c] = P(c peers (un-)acked so far), c <= cap
   count[0] = 1.0;
-  double overflow = 0.0;  // P(more than `allowed` un-acked so far)
+  for (std::size_t c = 1; c <= cap; ++c) count[c] = 0.0;
+  double overflow = 0.0;  // P(more than `cap` (un-)acked so far)
   for (const double x : unacked) {
-    overflow += count[allowed] * x;
-    for (std::size_t c = allowed; c >= 1; --c) count[c] = count[c] * (1.0 - x) + count[c - 1] * x;
-    count[0] *= 1.0 - x;
+    const double counted = count_acked ? 1.0 - x : x;
+    const double not_counted = count_acked ? x : 1.0 - x;
+    overflow += count[cap] * counted;
+    for (std::size_t c = cap; c >= 1; --c) count[c] = count[c] * not_counted + count[c - 1] * counted;
+    count[0] *= not_counted;
   }
-  Tails tails;
-  for (std::size_t c = 0; c <= allowed; ++c) tails.confirmed += count[c];
-  tails.unconfirmed = overflow;
-  return tails;
+  double at_most_cap = 0.0;
+  for (std::size_t c = 0; c <= cap; ++c) at_most_cap += count[c];
+  return count_acked ? Tails{.confirmed = overflow, .unconfirmed = at_most_cap}
+                     : Tails{.confirmed = at_most_cap, .unconfirmed = overflow};
 }
 
 void check_inputs(std::span<const double> ack_probabilities, std::uint32_t target_acks) {
@@ -57,7 +65,8 @@ void check_inputs(std::span<const double> ack_probabilities, std::uint32_t targe
 double unconfirmed_after(std::span<const double> ack_probabilities, std::uint32_t target_acks,
                          std::uint32_t transmissions) {
   check_inputs(ack_probabilities, target_acks);
-  std::array<double, kMaxPeers> unacked{};
+  if (transmissions == 0) return 1.0;  // nothing sent, nothing confirmed (what the tails give too)
+  std::array<double, kMaxPeers> unacked;  // the first `peers` are written, then read
   for (std::size_t i = 0; i < ack_probabilities.size(); ++i) {
     double x = 1.0;
     for (std::uint32_t r = 0; r < transmissions; ++r) x *= 1.0 - ack_probabilities[i];

@@ -25,15 +25,17 @@
 #include <span>
 #include <vector>
 
+#include "mcswarm/radio/frame.hpp"
+
 namespace mcswarm::analysis {
 
-/// The most peers these distributions take (their dynamic programme is sized for it).
-inline constexpr std::size_t kMaxPeers = 64;
+/// The most peers these distributions take: every other node of the largest network.
+inline constexpr std::size_t kMaxPeers = kMaxRadioNodes - 1;
 
 /// P(T > r): the probability that a message needing `target_acks` of the peers is not yet
 /// confirmed after `transmissions` transmissions, peer i acking each one with probability
-/// `ack_probabilities[i]`. A closed form of cost O(peers * (transmissions + peers)), cheap enough
-/// for a controller's tick loop.
+/// `ack_probabilities[i]`. A closed form of cost O(peers * (transmissions + min(target_acks,
+/// peers - target_acks + 1))), cheap enough for a controller's tick loop.
 double unconfirmed_after(std::span<const double> ack_probabilities, std::uint32_t target_acks,
                          std::uint32_t transmissions);
 

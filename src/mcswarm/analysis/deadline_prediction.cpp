@@ -59,7 +59,7 @@ double delivery_probability(const DistanceLaw& law, double metres) {
 double predicted_deadline_miss(std::span<const double> peer_distances, const DistanceLaw& link,
                                const DeadlinePrediction& settings) {
   if (peer_distances.size() > kMaxPeers) fail("at most {} peers, not {}", kMaxPeers, peer_distances.size());
-  std::array<double, kMaxPeers> q{};
+  std::array<double, kMaxPeers> q;  // the first `peers` are written, then read
   for (std::size_t i = 0; i < peer_distances.size(); ++i) {
     const double p = delivery_probability(link, peer_distances[i]);
     q[i] = p * p;

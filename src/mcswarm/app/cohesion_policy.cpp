@@ -56,11 +56,8 @@ std::optional<double> cohesion_weight(const CohesionPolicy& policy, const Cohesi
 CohesionPolicy bind_to_radio(CohesionPolicy policy, const LinkModel& link, const MacSettings& mac, std::size_t node_count) {
   auto* predictive = std::get_if<PredictiveCohesion>(&policy);
   if (predictive == nullptr) return policy;
-  // Every robot predicts over the others it knows of: checked here, before a run, not at the
-  // first decision that knows too many.
-  if (node_count > analysis::kMaxPeers + 1)
-    fail("explorer.cohesion = \"predictive\" predicts over at most {} peers, so it takes at most {} robots, not {}",
-         analysis::kMaxPeers, analysis::kMaxPeers + 1, node_count);
+  // Every robot predicts over the others it knows of, at most every other node of the network.
+  static_assert(analysis::kMaxPeers + 1 == kMaxRadioNodes);
   const auto* mixed = std::get_if<MixedCriticalitySettings>(&mac);
   if (mixed == nullptr) fail("explorer.cohesion = \"predictive\" needs radio.mac.protocol = \"mixed-criticality\", not \"{}\"", mac_name(mac));
   const BufferSettings* position = nullptr;
