@@ -97,6 +97,22 @@ TEST(PredictiveCohesion, IsOffWhenThePeersAreCloseAndOnWhenTheyAreFar) {
   EXPECT_NEAR(analysis::predicted_deadline_miss(three_metres, PaperLinkModel::with_k(0.25)), by_hand, 1e-12);
 }
 
+TEST(PredictiveCohesion, PredictsOverEveryPeerOfTheLargestSwarm) {
+  // 1023 peers, 9 acks needed. On the ring at 3 m that turns the policy on with nine peers
+  // (P(miss) = 0.105, above), a hundred times as many peers make the nine acks near certain; only
+  // links a hundred times weaker (PDR 0.0069 at 3 m: 0.34 acks expected per message) bring it back.
+  const PredictiveCohesion policy;
+  std::vector<Vec2> many;
+  for (std::size_t i = 0; i < analysis::kMaxPeers; ++i) many.push_back(ring(3.0)[i % 9]);
+  EXPECT_EQ(predictive_weight(policy, {0, 0}, ring(3.0)), 8.0);
+  EXPECT_FALSE(predictive_weight(policy, {0, 0}, many).has_value());
+  PredictiveCohesion faint = policy;
+  PaperLinkModel link = PaperLinkModel::with_k(1.0);
+  link.pdr_max = 0.05;
+  faint.link = link;
+  EXPECT_EQ(predictive_weight(faint, {0, 0}, many), 8.0);
+}
+
 TEST(PredictiveCohesion, AppliesExactlyWhileThePredictionExceedsTheThreshold) {
   // The distances are the robot's to the centres of the cells the others said they were in.
   const Vec2 self{0.03, -0.04};
