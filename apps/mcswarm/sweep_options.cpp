@@ -74,6 +74,12 @@ void report_study(const StudyOutcome& outcome, const std::string& database) {
     fmt::print(" ({:.2f} runs/s)", static_cast<double>(outcome.finished) / outcome.wall_seconds);
   }
   fmt::print("\n");
+  const WorkerTimes& times = outcome.worker_times;
+  if (outcome.finished > 0 && times.total() > 0) {
+    const auto share = [&](double seconds) { return 100.0 * seconds / times.total(); };
+    fmt::print("workers' time: {:.1f} % running, {:.1f} % storing, {:.1f} % handing out runs, {:.1f} % waiting for each other\n",
+               share(times.running), share(times.storing), share(times.handing_out), share(times.waiting));
+  }
 }
 
 }  // namespace mcswarm::cli

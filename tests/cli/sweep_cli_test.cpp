@@ -16,6 +16,7 @@
 namespace mcswarm::test {
 namespace {
 
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -87,6 +88,8 @@ TEST(SweepCli, GrowingAStudyRunsOnlyTheNewRunsAndEqualsAFreshOne) {
   result = sweep("grown.sqlite", "4");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_THAT(result.out, HasSubstr("8 runs in " + (dir / "grown.sqlite").string() + ": 4 were already there, 4 run now"));
+  EXPECT_THAT(result.out, ContainsRegex("workers' time: [0-9.]+ % running, [0-9.]+ % storing, [0-9.]+ % handing out "
+                                        "runs, [0-9.]+ % waiting for each other"));
   ASSERT_EQ(sweep("fresh.sqlite", "4").exit_code, 0);
   EXPECT_EQ(exported(dir / "grown.sqlite", dir / "grown"), exported(dir / "fresh.sqlite", dir / "fresh"));
   EXPECT_FALSE(std::filesystem::exists(dir / "grown.sqlite-wal")) << "a finished sweep leaves no write-ahead log";

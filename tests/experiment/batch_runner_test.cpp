@@ -62,6 +62,26 @@ TEST(RunBatch, TheRunnerSetsSpecAndWallTime) {
       });
 }
 
+TEST(RunBatch, WorkerTimesSayWhereTheThreadsTimeWent) {
+  // Sleeps are lower bounds: 6 runs of at least 20 ms and 6 stores of at least 5 ms, over 2 threads.
+  std::vector<RunSpec> specs = small_sweep();
+  specs.resize(6);
+  const auto slow_run = [](const RunSpec& spec) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return quick_run(spec);
+  };
+  const BatchOutcome outcome = run_batch(specs, {.jobs = 2}, slow_run, [](const RunRecord&) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  });
+  EXPECT_GE(outcome.times.running, 6 * 0.020);
+  EXPECT_GE(outcome.times.storing, 6 * 0.005);
+  EXPECT_LT(outcome.times.storing, outcome.times.running);
+  EXPECT_GE(outcome.times.handing_out, 0.0);
+  EXPECT_GE(outcome.times.waiting, 0.0);
+  EXPECT_DOUBLE_EQ(outcome.times.total(), outcome.times.running + outcome.times.handing_out + outcome.times.storing +
+                                              outcome.times.waiting);
+}
+
 TEST(RunBatch, LawTheSinkIsNeverCalledConcurrently) {
   const auto specs = small_sweep();
   std::atomic<int> inside{0};

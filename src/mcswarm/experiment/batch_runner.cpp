@@ -50,12 +50,21 @@ BatchOutcome run_pool(const SpecSource& source, std::size_t threads, const Batch
   };
   const auto retry_interval = std::chrono::duration<double>(options.retry_interval_s);
 
+  WorkerTimes times;  // summed over the threads, with the mutex held
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+
   const auto work = [&] {
     while (!should_stop()) {
       std::optional<RunSpec> spec;
       {
+        const auto asked = Clock::now();
         const std::lock_guard lock(mutex);
+        times.waiting += seconds_since(asked);
         if (exhausted || should_stop()) return;
+        const auto handing_out = Clock::now();
         try {
           SourceAnswer answer = source();
           spec = std::move(answer.spec);
@@ -64,6 +73,7 @@ BatchOutcome run_pool(const SpecSource& source, std::size_t threads, const Batch
           record_failure(fmt::format("handing out runs failed: {}", current_exception_message()));
           return;
         }
+        times.handing_out += seconds_since(handing_out);
         if (exhausted) return;
       }
       if (!spec) {
@@ -72,13 +82,18 @@ BatchOutcome run_pool(const SpecSource& source, std::size_t threads, const Batch
       }
       const char* stage = "failed";
       try {
-        const auto started = std::chrono::steady_clock::now();
+        const auto started = Clock::now();
         RunRecord record = run(*spec);
-        record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        record.wall_seconds = seconds_since(started);
         record.spec = *spec;
         stage = "could not be stored";
+        const auto finished_at = Clock::now();
         const std::lock_guard lock(mutex);
+        const auto storing = Clock::now();
+        times.running += record.wall_seconds;
+        times.waiting += std::chrono::duration<double>(storing - finished_at).count();
         sink(record);
+        times.storing += seconds_since(storing);
         ++finished;
         if (progress != nullptr) progress->run_finished();
       } catch (...) {
@@ -100,7 +115,7 @@ BatchOutcome run_pool(const SpecSource& source, std::size_t threads, const Batch
     if (failures > 1) fail_runtime("{} (and {} more failures)", *first_failure, failures - 1);
     fail_runtime("{}", *first_failure);
   }
-  return {finished, !exhausted && cancelled()};
+  return {.finished = finished, .cancelled = !exhausted && cancelled(), .times = times};
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 // threads each ask a source for the next spec, call the run function, and hand the record to a
 // sink (the result store). The source and the sink are called by one thread at a time. Records
 // reach the sink in completion order, which varies between executions; results do not, because a
-// run's id is a function of what the run is and every reader sorts by it.
+// run's id is a function of what the run is and every reader sorts by it. The outcome says where
+// the threads' time went (WorkerTimes: running, handing out, storing, waiting for the lock), which
+// `mcswarm sweep` reports: the measure of whether the store holds the workers back.
 //
 // The source says, for each request, "run this", "nothing now, ask again later" (another process
 // holds a claim on the only runs left; experiment/run_claims.hpp) or "nothing left". A thread
@@ -52,9 +54,20 @@ using RunFunction = std::function<RunRecord(const RunSpec&)>;
 /// Receives each finished record; called by one thread at a time.
 using RecordSink = std::function<void(const RunRecord&)>;
 
+/// Where the worker threads' time went, in seconds of wall time summed over the threads: what
+/// shows whether handing out runs and storing them holds the workers back.
+struct WorkerTimes {
+  double running = 0.0;       ///< in the run function
+  double handing_out = 0.0;   ///< in the source (a store's claims)
+  double storing = 0.0;       ///< in the sink (a store's writes)
+  double waiting = 0.0;       ///< for the lock on the source and the sink, while another thread had it
+  [[nodiscard]] double total() const { return running + handing_out + storing + waiting; }
+};
+
 struct BatchOutcome {
   std::size_t finished = 0;  ///< records handed to the sink
   bool cancelled = false;    ///< stopped by the cancel flag before the source was exhausted
+  WorkerTimes times;         ///< not counting the sleeps of threads told to ask later
 };
 
 /// The number of worker threads `jobs` means: itself, or one per usable CPU (at least 1) for 0.

@@ -142,8 +142,10 @@ StudyOutcome run_study(const ConfigSource& source, const StudyOptions& options) 
   const BatchOutcome batch = run_batch([&] { return session.next(); }, {.jobs = options.jobs, .cancel = options.cancel},
                                        make_run_function(source), [&](const RunRecord& record) { session.store(record); },
                                        progress ? &*progress : nullptr);
-  return session.finish(batch.cancelled,
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  StudyOutcome outcome =
+      session.finish(batch.cancelled, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  outcome.worker_times = batch.times;
+  return outcome;
 }
 
 }  // namespace mcswarm

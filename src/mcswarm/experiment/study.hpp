@@ -61,6 +61,7 @@ struct StudyOutcome {
   std::size_t computed_twice = 0;  ///< computed here too, but another sweep stored them first (a lapsed claim)
   bool cancelled = false;
   double wall_seconds = 0.0;     ///< of this call's runs
+  WorkerTimes worker_times;      ///< where the worker threads' time went (run_batch)
   std::vector<std::string> warnings;  ///< the store's (ResultStore::warnings)
 };
 
