@@ -2,13 +2,15 @@
 // the swarm (issue 12: the cost per robot-tick at 1000 robots should be within 2x of that at 10).
 //
 // Each swarm explores an arena scaled to it at the paper's density (scaled_for_swarm, as
-// configs/swarm-1000.toml), seed 1, the constant cohesion policy (so that robots keep meeting, as
-// the cohesion policies of the study make them do). A benchmark builds the simulation (arena
-// generation is not timed), runs a warm-up of kWarmUpSeconds simulated seconds so that the robots
-// have left their start cluster, and then times kTimedTicks whole ticks (step(): controllers,
-// MAC, medium, physics, rangefinders, metrics), kRepetitions times. Items are robot-ticks, so
-// items_per_second at 10, 100 and 1000 robots compare directly; their ratio is the growth of the
-// cost per robot-tick. Times are CPU times (the machine is shared), medians of the repetitions.
+// configs/swarm-1000.toml; paper_swarm_settings in bench_settings.hpp), seed 1, the constant
+// cohesion policy (so that robots keep meeting, as the cohesion policies of the study make them
+// do). A benchmark builds the simulation (arena generation is not timed), runs a warm-up of
+// kWarmUpSeconds simulated seconds so that the robots have left their start cluster, and then
+// times kTimedTicks whole ticks (step(): controllers, MAC, medium, physics, rangefinders,
+// metrics), kRepetitions times. Items are robot-ticks, so items_per_second at 10, 100 and 1000
+// robots compare directly; their ratio is the growth of the cost per robot-tick. Times are CPU
+// times (the machine is shared), medians of the repetitions. bench/run_bench times the phases of
+// a tick at the same sizes (for the mixed-criticality policy, from 300 s into the run).
 //
 // The MAC is the paper's protocol (mixed-criticality, its default buffers, one slot per robot) at
 // every size; the links are the paper's link model (k = 1/4) and the perfect link (every frame
@@ -17,6 +19,7 @@
 
 #include <cstdint>
 
+#include "bench_settings.hpp"
 #include "mcswarm/sim/simulation.hpp"
 
 namespace mcswarm {
@@ -28,20 +31,14 @@ constexpr int kRepetitions = 3;             // each from a fresh simulation; the
 
 enum class Radio { kPaperLink, kPerfectLink };
 
-SimulationSettings swarm_settings(int robots, Radio radio) {
-  SimulationSettings settings;
-  settings.arena = scaled_for_swarm(ArenaGeneratorSettings{}, robots);
-  settings.seed = 1;
-  settings.cohesion = ConstantCohesion{};
-  if (radio == Radio::kPerfectLink) settings.link = PerfectLink{};
-  else settings.link = PaperLinkModel::with_k(0.25);
-  settings.mac = MixedCriticalitySettings{};
-  return settings;
+SimulationSettings settings_for(int robots, Radio radio) {
+  if (radio == Radio::kPerfectLink) return paper_swarm_settings(robots, ConstantCohesion{}, PerfectLink{});
+  return paper_swarm_settings(robots, ConstantCohesion{});  // the paper's link, k = 1/4
 }
 
 void BM_SwarmTicks(benchmark::State& bench, Radio radio) {
   const int robots = static_cast<int>(bench.range(0));
-  Simulation simulation(swarm_settings(robots, radio));
+  Simulation simulation(settings_for(robots, radio));
   simulation.run_until(Tick(kWarmUpSeconds * kTicksPerSecond));
   for (auto _ : bench) simulation.step();
   benchmark::DoNotOptimize(simulation.state().now);
