@@ -70,6 +70,10 @@ struct GoldenRun {
 // whose study docs/results.md compares with version 1's.
 constexpr int kGoldenBehaviourVersion = 2;
 
+// `predictive` is given with its defaults, as a config gives it; the Simulation binds it to the
+// run's radio (bind_to_radio), as for `mcswarm run --policy predictive`, whose series are those of
+// these runs. Its defaults predict with k = 1/4, so the k = 1 run also checks that the binding
+// happens: unbound, that run's coverage at 120 s is 0.076 instead of 0.162.
 std::vector<GoldenRun> golden_runs() {
   const LinkModel quarter{PaperLinkModel::with_k(0.25)};
   const LinkModel one{PaperLinkModel::with_k(1.0)};
@@ -78,10 +82,12 @@ std::vector<GoldenRun> golden_runs() {
       {"constant, k = 1/4, seed 1", ConstantCohesion{}, quarter, 1, 0xf6f9e160cb6fdb9fULL},
       {"half, k = 1/4, seed 1", HalfCohesion{}, quarter, 1, 0x72de750c6cd5bb41ULL},
       {"mixed, k = 1/4, seed 1", MixedCriticalityCohesion{}, quarter, 1, 0xe283f55e8892a8c7ULL},
+      {"predictive, k = 1/4, seed 1", PredictiveCohesion{}, quarter, 1, 0x3e0fe00319bf23c9ULL},
       {"none, k = 1, seed 2", NoCohesion{}, one, 2, 0x8cd3d38eec06deceULL},
       {"constant, k = 1, seed 2", ConstantCohesion{}, one, 2, 0x22feae10ba7bf44eULL},
       {"half, k = 1, seed 2", HalfCohesion{}, one, 2, 0x7aaefb2cd3900312ULL},
       {"mixed, k = 1, seed 2", MixedCriticalityCohesion{}, one, 2, 0xf7359244d3e76a9dULL},
+      {"predictive, k = 1, seed 2", PredictiveCohesion{}, one, 2, 0x297661602450dca0ULL},
       {"mixed, perfect link, seed 3", MixedCriticalityCohesion{}, LinkModel{PerfectLink{}}, 3, 0xab0e3944e6bcb23cULL},
   };
 }
