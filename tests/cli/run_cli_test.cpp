@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli_runner.hpp"
+#include "mcswarm/app/cohesion_policy.hpp"
 
 namespace mcswarm::test {
 namespace {
@@ -17,6 +18,15 @@ std::vector<std::string> lines_of(const std::string& text) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
+}
+
+TEST(RunCli, TheHelpNamesEveryBuiltInPolicy) {
+  const auto help = run_mcswarm({"run", "--help"});
+  ASSERT_EQ(help.exit_code, 0);
+  for (const CohesionPolicyInfo& info : kCohesionPolicies) {
+    EXPECT_THAT(help.out, HasSubstr(std::string(info.name))) << info.name;
+    EXPECT_THAT(help.out, HasSubstr(std::string(info.alias))) << info.alias;
+  }
 }
 
 TEST(RunCli, WritesOneRowPerSecondWithAHeader) {
