@@ -23,9 +23,14 @@ std::vector<std::string> lines_of(const std::string& text) {
 TEST(RunCli, TheHelpNamesEveryBuiltInPolicy) {
   const auto help = run_mcswarm({"run", "--help"});
   ASSERT_EQ(help.exit_code, 0);
+  const auto policy = help.out.find("Cohesion policy: ");
+  ASSERT_NE(policy, std::string::npos);
+  const std::string line = help.out.substr(policy, help.out.find('\n', policy) - policy);
+  const auto aliases = line.find("(or ");
+  ASSERT_NE(aliases, std::string::npos) << line;
   for (const CohesionPolicyInfo& info : kCohesionPolicies) {
-    EXPECT_THAT(help.out, HasSubstr(std::string(info.name))) << info.name;
-    EXPECT_THAT(help.out, HasSubstr(std::string(info.alias))) << info.alias;
+    EXPECT_THAT(line.substr(0, aliases), HasSubstr(std::string(info.name))) << line;
+    EXPECT_THAT(line.substr(aliases), HasSubstr(std::string(info.alias))) << line;
   }
 }
 
