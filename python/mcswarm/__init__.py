@@ -87,7 +87,8 @@ def sweep(config: Union[Config, str, os.PathLike, None] = None, *, db: Union[str
     ``jobs``: worker threads (0: one per core). ``arenas``: replaces the experiment.seed axis by
     seeds 1..arenas. ``progress``: a bar on sys.stderr (redrawn in place on a terminal, plain lines
     otherwise). Returns when every run is stored, as a dict (total, already_done, finished,
-    cancelled, wall_seconds). Ctrl-C stops handing out runs, lets the runs in progress be stored and
+    cancelled, wall_seconds, worker_times: the seconds the worker threads spent running, storing,
+    handing_out runs and waiting for each other). Ctrl-C stops handing out runs, lets the runs in progress be stored and
     raises KeyboardInterrupt; calling sweep again does only the runs that are missing.
     """
     if not isinstance(config, Config):

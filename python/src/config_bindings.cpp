@@ -118,6 +118,12 @@ py::dict outcome_dict(const StudyOutcome& outcome) {
   result["finished"] = outcome.finished;
   result["cancelled"] = outcome.cancelled;
   result["wall_seconds"] = outcome.wall_seconds;
+  py::dict worker_times;  // seconds summed over the worker threads (batch_runner.hpp's WorkerTimes)
+  worker_times["running"] = outcome.worker_times.running;
+  worker_times["storing"] = outcome.worker_times.storing;
+  worker_times["handing_out"] = outcome.worker_times.handing_out;
+  worker_times["waiting"] = outcome.worker_times.waiting;
+  result["worker_times"] = worker_times;
   return result;
 }
 

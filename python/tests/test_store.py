@@ -37,7 +37,11 @@ def test_load_round_trips_a_small_sweep(tmp_path):
     db = tmp_path / "study.sqlite"
     outcome = mcswarm.sweep(small_study(20), db=db, jobs=2, progress=False)
     assert outcome == {"total": 8, "already_done": 0, "finished": 8, "cancelled": False,
-                       "wall_seconds": outcome["wall_seconds"]}
+                       "wall_seconds": outcome["wall_seconds"], "worker_times": outcome["worker_times"]}
+    times = outcome["worker_times"]
+    assert set(times) == {"running", "storing", "handing_out", "waiting"}
+    assert times["running"] > 0 and times["storing"] > 0
+    assert times["handing_out"] >= 0 and times["waiting"] >= 0
     runs, series = mcswarm.load(db)
     assert len(runs) == 8
     assert {"run_id", "policy", "k", "seed"} <= set(runs.columns)
