@@ -3,7 +3,7 @@
 // BM_WholeRun is the figure the project is judged by: one 1200 s run (120000 ticks, 10 robots) of
 // the paper's configuration at k = 1/4, seed 1, from building the simulation (arena generation
 // included) to the last tick, for the mixed-criticality policy and for no cohesion. It reports
-// the median of 5 repetitions of 3 runs each; the budget is 100 ms (issue target: 250 ms).
+// the median of 5 repetitions of 3 runs each; issue 12's target is 100 ms (issue 4's was 250 ms).
 //
 // The phase benchmarks measure each phase of step() (sim/simulation.cpp) for the whole swarm,
 // through the same library calls the simulation makes, at 10, 100 and 1000 robots (the benchmark's

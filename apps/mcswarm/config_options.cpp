@@ -21,17 +21,6 @@ void add_set_option(CLI::App& command, std::vector<std::string>& assignments) {
       ->type_name("KEY=VALUE");
 }
 
-/// "none, constant, ... (or nc, cc, ...)": the built-in policies' names and aliases, from their table.
-std::string policy_names() {
-  std::string names;
-  std::string aliases;
-  for (const CohesionPolicyInfo& info : kCohesionPolicies) {
-    names += fmt::format("{}{}", names.empty() ? "" : ", ", info.name);
-    aliases += fmt::format("{}{}", aliases.empty() ? "" : ", ", info.alias);
-  }
-  return fmt::format("{} (or {})", names, aliases);
-}
-
 }  // namespace
 
 void ConfigOptions::add_to(CLI::App& command, bool run_overrides) {
@@ -39,7 +28,7 @@ void ConfigOptions::add_to(CLI::App& command, bool run_overrides) {
                      "Experiment config (TOML). Default: the built-in paper config (configs/paper.toml)")
       ->type_name("FILE");
   if (!run_overrides) return;
-  command.add_option("--policy", policy, fmt::format("Cohesion policy: {}; sets explorer.cohesion", policy_names()))
+  command.add_option("--policy", policy, fmt::format("Cohesion policy: {}; sets explorer.cohesion", cohesion_policy_names()))
       ->type_name("NAME");
   command.add_option("--k", k, "Link-model scaling factor k in 1/m (PDR = pdr_max/(1+(k(d-d0))^2)); sets radio.link.k")
       ->type_name("K");

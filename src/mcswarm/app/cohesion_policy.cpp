@@ -1,5 +1,7 @@
 #include "mcswarm/app/cohesion_policy.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 #include <span>
@@ -78,14 +80,21 @@ CohesionPolicy bind_to_radio(CohesionPolicy policy, const LinkModel& link, const
   return policy;
 }
 
+std::string cohesion_policy_names() {
+  std::string names;
+  std::string aliases;
+  for (const CohesionPolicyInfo& info : kCohesionPolicies) {
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", info.name);
+    aliases += fmt::format("{}{}", aliases.empty() ? "" : ", ", info.alias);
+  }
+  return fmt::format("{} (or {})", names, aliases);
+}
+
 CohesionPolicy parse_cohesion_policy(std::string_view name) {
-  std::string valid;
   for (const auto& info : kCohesionPolicies) {
     if (name == info.name || name == info.alias) return info.policy;
-    valid += valid.empty() ? "" : ", ";
-    valid += std::string(info.name) + " (" + std::string(info.alias) + ")";
   }
-  fail("unknown cohesion policy \"{}\"; valid names: {}", name, valid);
+  fail("unknown cohesion policy \"{}\"; valid names: {}", name, cohesion_policy_names());
 }
 
 const CohesionPolicyInfo* cohesion_policy_info(const CohesionPolicy& policy) {

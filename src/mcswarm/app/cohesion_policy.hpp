@@ -138,6 +138,10 @@ inline constinit const std::array<CohesionPolicyInfo, 5> kCohesionPolicies{{
 /// Other policies are returned unchanged.
 CohesionPolicy bind_to_radio(CohesionPolicy policy, const LinkModel& link, const MacSettings& mac, std::size_t node_count);
 
+/// The built-in policies' names and aliases as a reader is told them: "none, constant, ... (or nc,
+/// cc, ...)", from kCohesionPolicies (for the command line's help and the parser's error).
+[[nodiscard]] std::string cohesion_policy_names();
+
 /// The policy called `name` (or its alias), with default parameters. Fails listing the valid names.
 CohesionPolicy parse_cohesion_policy(std::string_view name);
 
